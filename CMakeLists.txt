@@ -1,0 +1,30 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+cmake_minimum_required(VERSION 3.20)
+project(polyskel VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(POLYSKEL_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(POLYSKEL_BUILD_BENCHMARKS "Build bench/ (Google Benchmark)" ON)
+option(POLYSKEL_WITH_CGAL "Build the CGAL comparison peers in bench/" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(polyskel_dependencies)
+include(polyskel_add_module)
+
+add_subdirectory(src)
+add_subdirectory(apps/polyskel)
+if(POLYSKEL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(POLYSKEL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+# benchmarks are listed here as they land

@@ -1,0 +1,7 @@
+add_subdirectory(core)
+add_subdirectory(geometry)
+add_subdirectory(io)
+add_subdirectory(render)
+add_subdirectory(polycut)
+add_subdirectory(skeleton)
+add_subdirectory(registration)

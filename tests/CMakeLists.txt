@@ -1,0 +1,13 @@
+include(GoogleTest)
+add_library(polyskel_test_support STATIC support/shapes.cpp)
+target_include_directories(polyskel_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(polyskel_test_support PUBLIC polyskel::core GTest::gtest)
+
+add_subdirectory(core)
+add_subdirectory(geometry)
+add_subdirectory(io)
+add_subdirectory(render)
+add_subdirectory(polycut)
+add_subdirectory(skeleton)
+add_subdirectory(registration)
+add_subdirectory(cli)

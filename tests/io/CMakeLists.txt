@@ -1,0 +1,1 @@
+# tests for io are listed here as they land

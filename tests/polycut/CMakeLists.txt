@@ -1,0 +1,1 @@
+# tests for polycut are listed here as they land

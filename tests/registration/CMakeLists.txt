@@ -1,0 +1,1 @@
+# tests for registration are listed here as they land

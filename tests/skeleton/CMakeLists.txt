@@ -1,0 +1,1 @@
+# tests for skeleton are listed here as they land

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file
+/// Procedural test shapes with known answers. All are closed, manifold and oriented outwards
+/// unless said otherwise.
+
+#include <array>
+#include <functional>
+#include <vector>
+
+#include "polyskel/core/types.h"
+
+namespace polyskel::test {
+
+/// The boundary of a union of unit voxels (integer coordinates (x,y,z) = voxel [x,x+1]^3),
+/// each voxel face split into `subdivisions` x `subdivisions` quads of two triangles.
+/// Voxels that touch only along an edge or a vertex give a non-manifold surface: avoid them.
+TriMesh voxel_surface(const std::vector<std::array<int, 3>>& voxels, int subdivisions);
+
+/// Axis-aligned unit cube [0,1]^3 with n x n quads per side.
+TriMesh grid_cube(int n);
+
+/// Icosphere of the given radius after `levels` 1-to-4 subdivisions (20 * 4^levels faces).
+TriMesh icosphere(int levels, double radius = 1.0);
+
+/// Torus around the Z axis: major radius R, minor radius r, n_major x n_minor quads.
+TriMesh torus(double major_radius, double minor_radius, int n_major, int n_minor);
+
+/// A tube of radius `radius(t)` swept along the closed (or open, capped) curve `center(t)`,
+/// t in [0,1), with rotation-minimising frames; n_along x n_around quads.
+TriMesh tube(const std::function<Vec3(double)>& center, const std::function<double(double)>& radius,
+             bool closed, int n_along, int n_around);
+
+/// Capsule: a cylinder of radius r and half-length h along X with hemispherical caps.
+TriMesh capsule(double radius, double half_length, int n_around);
+
+/// Applies p -> R p + t to every vertex.
+TriMesh transformed(const TriMesh& mesh, const Eigen::Matrix3d& rotation, const Vec3& translation);
+
+/// Concatenates meshes into one (several components).
+TriMesh merged(const std::vector<TriMesh>& meshes);
+
+}  // namespace polyskel::test
