@@ -30,3 +30,24 @@ function(polyskel_add_test name)
   polyskel_set_warnings(${target})
   gtest_discover_tests(${target} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endfunction()
+
+# polyskel_add_cli_test(NAME name ARGS ... [PASS_REGEX regex])
+# Runs the polyskel program; passes on exit 0 (and a matching output when PASS_REGEX is set).
+function(polyskel_add_cli_test)
+  cmake_parse_arguments(ARG "" "NAME;PASS_REGEX" "ARGS" ${ARGN})
+  add_test(NAME cli_${ARG_NAME} COMMAND polyskel_cli ${ARG_ARGS})
+  set_tests_properties(cli_${ARG_NAME} PROPERTIES LABELS cli)
+  if(ARG_PASS_REGEX)
+    set_tests_properties(cli_${ARG_NAME} PROPERTIES PASS_REGULAR_EXPRESSION "${ARG_PASS_REGEX}")
+  endif()
+endfunction()
+
+# polyskel_add_cli_failure_test(NAME name OUT_DIR dir EXPECT substring ARGS ...)
+# Passes when polyskel exits non-zero with one stderr line containing EXPECT, leaving OUT_DIR empty.
+function(polyskel_add_cli_failure_test)
+  cmake_parse_arguments(ARG "" "NAME;OUT_DIR;EXPECT" "ARGS" ${ARGN})
+  add_test(NAME cli_${ARG_NAME}
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cli/expect_failure.sh ${ARG_OUT_DIR} ${ARG_EXPECT}
+                   -- $<TARGET_FILE:polyskel_cli> ${ARG_ARGS})
+  set_tests_properties(cli_${ARG_NAME} PROPERTIES LABELS cli)
+endfunction()
