@@ -1,4 +1,4 @@
-# Placeholder until the io module lands: an empty interface target so dependents configure.
-add_library(polyskel_io INTERFACE)
-add_library(polyskel::io ALIAS polyskel_io)
-target_link_libraries(polyskel_io INTERFACE polyskel::core)
+polyskel_add_module(io
+  SOURCES io_util.cpp read_mesh.cpp read_obj.cpp read_off.cpp read_stub.cpp
+  DEPS polyskel::core
+  PRIVATE_DEPS fmt::fmt)
