@@ -1,4 +1,4 @@
 polyskel_add_module(io
-  SOURCES io_util.cpp read_mesh.cpp read_obj.cpp read_off.cpp read_stub.cpp
+  SOURCES io_util.cpp read_mesh.cpp read_obj.cpp read_off.cpp read_ply.cpp read_stl.cpp read_xyz.cpp
   DEPS polyskel::core
   PRIVATE_DEPS fmt::fmt)

@@ -38,8 +38,10 @@ bool parse_long(std::string_view token, long& value);
 /// skipped. Every error names the path and the line of the token being read.
 class TextCursor {
  public:
-  TextCursor(std::string_view text, std::string path, char comment = '#')
-      : p_(text.data()), end_(text.data() + text.size()), path_(std::move(path)), comment_(comment) {}
+  /// `first_line` numbers the first line of `text` (when it starts inside a file).
+  TextCursor(std::string_view text, std::string path, char comment = '#', long first_line = 1)
+      : begin_(text.data()), p_(text.data()), end_(text.data() + text.size()),
+        path_(std::move(path)), comment_(comment), line_(first_line) {}
 
   /// Skips blanks, newlines and comments; true when nothing but those remains.
   bool at_end() {
@@ -91,6 +93,8 @@ class TextCursor {
   [[nodiscard]] long line() const { return line_; }
   [[nodiscard]] const std::string& path() const { return path_; }
   [[nodiscard]] bool exhausted() const { return p_ == end_; }
+  /// Bytes consumed so far.
+  [[nodiscard]] size_t position() const { return static_cast<size_t>(p_ - begin_); }
 
   [[noreturn]] void fail(const std::string& message) const { throw IoError(path_, message, line_); }
 
@@ -121,11 +125,12 @@ class TextCursor {
     return {begin, static_cast<size_t>(p_ - begin)};
   }
 
+  const char* begin_;
   const char* p_;
   const char* end_;
   std::string path_;
   char comment_;
-  long line_ = 1;
+  long line_;
 };
 
 /// Bounds-checked reader of binary data with a chosen byte order.
