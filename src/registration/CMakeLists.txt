@@ -1,4 +1,5 @@
-# Placeholder until the registration module lands: an empty interface target so dependents configure.
-add_library(polyskel_registration INTERFACE)
-add_library(polyskel::registration ALIAS polyskel_registration)
-target_link_libraries(polyskel_registration INTERFACE polyskel::core)
+polyskel_add_module(registration
+  SOURCES gaussian_curvature.cpp rigid_fit.cpp region_of_interest.cpp pose_registration.cpp icp.cpp
+          detail/one_ring.cpp detail/kd_tree.cpp
+  DEPS polyskel::core polyskel::geometry
+  PRIVATE_DEPS TBB::tbb)

@@ -1,0 +1,101 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file
+/// Pose registration: the rigid motion that aligns two poses of one shape (same connectivity)
+/// through the part that did not change shape. The pipeline header of the module.
+///
+/// Stages: Gaussian curvature of both poses -> candidate ROIs (region_of_interest.h) -> choice
+/// of one ROI -> least-squares rigid fit on it (rigid_fit.h).
+///
+/// References:
+/// - M. Livesu, PhD thesis, Appendix A ("Registration of different poses of animated shapes").
+/// - M. Livesu, R. Scateni. "Pose Registration of Animated Shapes". WSCG 2013 ([LS13b]).
+/// - Beyond the thesis (RoiChoice::Consensus): fit validation by consensus, in the spirit of
+///   M. A. Fischler, R. C. Bolles, "Random Sample Consensus", CACM 24(6), 1981, with the
+///   candidates given by the curvature ROIs instead of random samples.
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "polyskel/core/timer.h"
+#include "polyskel/core/types.h"
+#include "polyskel/registration/region_of_interest.h"
+#include "polyskel/registration/rigid_fit.h"
+
+namespace polyskel::registration {
+
+/// How the ROI that drives the fit is chosen among the candidates.
+enum class RoiChoice {
+  /// Thesis (A.3): the candidate of largest area, fitted once.
+  LargestArea,
+  /// Beyond the thesis: each of the `n_candidates` largest candidates is fitted, then grown to
+  /// its consensus set (all vertices the fit moves close to their target, refitted until the set
+  /// is stable); the candidate whose consensus set has the largest area wins, and the final fit
+  /// uses that set. Guards against a large ROI that spans a moving limb or lies on one.
+  Consensus,
+};
+
+struct PoseRegistrationOptions {
+  RoiOptions roi;                          ///< Eq. A.1-A.3
+  RigidFitOptions fit;                     ///< Eq. A.5-A.10
+  RoiChoice roi_choice = RoiChoice::Consensus;  ///< see RoiChoice; the thesis is LargestArea
+  /// Consensus: number of largest candidate ROIs that are fitted and grown. Default 5.
+  int n_candidates = 5;
+  /// Consensus: a vertex is an inlier of a fit when its residual |T(v) - v'| is at most this
+  /// fraction of the target's bounding-box diagonal. One tolerance for every candidate, so
+  /// their consensus areas compare fairly. Default 0.005 (0.5% of the diagonal).
+  double inlier_distance_rel = 0.005;
+  /// Consensus: maximum refit rounds per candidate. Default 20.
+  int max_consensus_rounds = 20;
+
+  void validate() const;  ///< @throws InvalidInputError naming the field
+};
+
+struct PoseRegistrationStats {
+  int n_vertices = 0;
+  int n_roi_vertices = 0;          ///< vertices of `roi` (the final fit)
+  double roi_area_fraction = 0.0;  ///< area of `roi` / surface area (source mixed areas)
+  int n_curvature_roi_vertices = 0;          ///< vertices of the chosen curvature ROI
+  double curvature_roi_area_fraction = 0.0;  ///< its area / surface area
+  int chosen_candidate = -1;       ///< index into the candidates (largest area = 0)
+  int n_candidates = 0;            ///< candidate ROIs found
+  int n_seeds = 0;                 ///< #V_kappa (Eq. A.1)
+  double sigma = 0.0;              ///< Eq. A.3
+  double epsilon = 0.0;            ///< Eq. A.1
+  double rms_roi = 0.0;            ///< RMS |T(v) - v'| over `roi`, length units
+  double rms_all = 0.0;            ///< RMS |T(v) - v'| over all vertices
+  double diagonal = 0.0;           ///< bounding-box diagonal of the target
+  StageTimes times;                ///< "curvature+roi", "choice", "fit", seconds
+};
+
+struct PoseRegistrationResult {
+  RigidMotion motion;              ///< maps the source onto the target; identity if !valid
+  bool valid = false;
+  std::string invalid_reason;      ///< e.g. a degenerate ROI; "" when valid
+  std::vector<int> roi;            ///< vertices the final fit used, ascending
+  std::vector<int> curvature_roi;  ///< the chosen curvature ROI (before consensus growth)
+  PoseRegistrationStats stats;
+};
+
+/// Throws InvalidInputError naming the first difference ("vertex count 8431 vs 8430",
+/// "face 17 is (1 2 3) in source, (1 2 4) in target") when the two meshes do not share
+/// connectivity. Names the meshes `source_name` and `target_name` in the message.
+void check_same_connectivity(const TriMesh& source, const TriMesh& target,
+                             const std::string& source_name = "source",
+                             const std::string& target_name = "target");
+
+/// Rigid motion mapping `source` onto `target` (Appendix A). A degenerate ROI is reported in
+/// the result (valid == false), never as a NaN matrix.
+/// @pre same connectivity, at least one face. @throws InvalidInputError otherwise.
+PoseRegistrationResult register_poses(const TriMesh& source, const TriMesh& target,
+                                      const PoseRegistrationOptions& options = {});
+
+/// Aligns every pose onto `reference` (pose = source, reference = target), in parallel;
+/// result i belongs to poses[i]. Same results as calling register_poses one by one.
+/// @throws InvalidInputError naming the first pose whose connectivity differs.
+std::vector<PoseRegistrationResult> register_sequence(const TriMesh& reference,
+                                                      std::span<const TriMesh> poses,
+                                                      const PoseRegistrationOptions& options = {});
+
+}  // namespace polyskel::registration

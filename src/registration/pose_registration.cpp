@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/registration/pose_registration.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "polyskel/core/error.h"
+#include "polyskel/core/log.h"
+#include "polyskel/geometry/mesh_measures.h"
+#include "registration/detail/curvature.h"
+#include "registration/detail/roi.h"
+
+namespace polyskel::registration {
+
+void PoseRegistrationOptions::validate() const {
+  roi.validate();
+  fit.validate();
+  if (n_candidates < 1)
+    throw InvalidInputError(fmt::format("PoseRegistrationOptions.n_candidates must be >= 1, got {}", n_candidates));
+  if (!(inlier_distance_rel > 0.0 && std::isfinite(inlier_distance_rel)))
+    throw InvalidInputError(
+        fmt::format("PoseRegistrationOptions.inlier_distance_rel must be > 0, got {}", inlier_distance_rel));
+  if (max_consensus_rounds < 1)
+    throw InvalidInputError(
+        fmt::format("PoseRegistrationOptions.max_consensus_rounds must be >= 1, got {}", max_consensus_rounds));
+}
+
+void check_same_connectivity(const TriMesh& source, const TriMesh& target, const std::string& source_name,
+                             const std::string& target_name) {
+  const auto differ = [&](const std::string& what) {
+    throw InvalidInputError(fmt::format("{} and {} do not share connectivity: {}", source_name, target_name, what));
+  };
+  if (source.n_vertices() != target.n_vertices())
+    differ(fmt::format("{} has {} vertices, {} has {}", source_name, source.n_vertices(), target_name,
+                       target.n_vertices()));
+  if (source.n_faces() != target.n_faces())
+    differ(fmt::format("{} has {} faces, {} has {}", source_name, source.n_faces(), target_name, target.n_faces()));
+  for (int f = 0; f < source.n_faces(); ++f)
+    if (source.F.row(f) != target.F.row(f))
+      differ(fmt::format("face {} is ({} {} {}) in {} but ({} {} {}) in {}", f, source.F(f, 0), source.F(f, 1),
+                         source.F(f, 2), source_name, target.F(f, 0), target.F(f, 1), target.F(f, 2), target_name));
+}
+
+namespace {
+
+struct Consensus {
+  RigidFitResult fit;
+  std::vector<int> vertices;
+  double area = 0.0;
+};
+
+double area_of(const std::vector<int>& vertices, const Eigen::VectorXd& area) {
+  double sum = 0.0;
+  for (int v : vertices) sum += area(v);
+  return sum;
+}
+
+/// Vertices whose residual under `motion` is at most `tolerance`, ascending.
+std::vector<int> inliers(const RigidMotion& motion, const TriMesh& source, const TriMesh& target, double tolerance) {
+  const int n = source.n_vertices();
+  std::vector<char> inside(static_cast<size_t>(n), 0);
+  const double squared = tolerance * tolerance;
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 8192), [&](const tbb::blocked_range<int>& range) {
+    for (int v = range.begin(); v < range.end(); ++v)
+      inside[static_cast<size_t>(v)] =
+          (motion.apply(source.vertex(v)) - target.vertex(v)).squaredNorm() <= squared ? 1 : 0;
+  });
+  std::vector<int> result;
+  for (int v = 0; v < n; ++v)
+    if (inside[static_cast<size_t>(v)]) result.push_back(v);
+  return result;
+}
+
+/// Fit on the candidate, then refit on its consensus set until the set is stable.
+Consensus grow_consensus(const TriMesh& source, const TriMesh& target, const std::vector<int>& start,
+                         const Eigen::VectorXd& area, double tolerance, const PoseRegistrationOptions& options) {
+  Consensus consensus;
+  consensus.fit = fit_rigid_motion(source.V, target.V, start, options.fit);
+  consensus.vertices = start;
+  if (!consensus.fit.valid) return consensus;
+  for (int round = 0; round < options.max_consensus_rounds; ++round) {
+    std::vector<int> next = inliers(consensus.fit.motion, source, target, tolerance);
+    if (next == consensus.vertices) break;
+    RigidFitResult refit = fit_rigid_motion(source.V, target.V, next, options.fit);
+    if (!refit.valid) break;  // keep the last valid fit
+    consensus.fit = refit;
+    consensus.vertices = std::move(next);
+  }
+  consensus.area = area_of(consensus.vertices, area);
+  return consensus;
+}
+
+void fill_stats(PoseRegistrationResult& result, const TriMesh& source, const TriMesh& target,
+                const RoiCandidates& rois) {
+  auto& stats = result.stats;
+  stats.n_roi_vertices = static_cast<int>(result.roi.size());
+  stats.n_curvature_roi_vertices = static_cast<int>(result.curvature_roi.size());
+  if (rois.total_area > 0.0) {
+    stats.roi_area_fraction = area_of(result.roi, rois.area) / rois.total_area;
+    stats.curvature_roi_area_fraction = area_of(result.curvature_roi, rois.area) / rois.total_area;
+  }
+  const Eigen::MatrixX3d moved = apply_rigid_motion(result.motion, source.V);
+  stats.rms_all = rms_distance(moved, target.V);
+  stats.rms_roi = result.roi.empty() ? 0.0 : rms_distance(moved, target.V, result.roi);
+}
+
+}  // namespace
+
+PoseRegistrationResult register_poses(const TriMesh& source, const TriMesh& target,
+                                      const PoseRegistrationOptions& options) {
+  options.validate();
+  check_same_connectivity(source, target);
+  if (source.n_faces() == 0) throw InvalidInputError("pose registration needs triangles: the meshes have no face");
+
+  PoseRegistrationResult result;
+  auto& stats = result.stats;
+  stats.n_vertices = source.n_vertices();
+  stats.diagonal = geometry::bounding_box(target.V).diagonal();
+
+  Timer timer;
+  const auto rings = detail::build_one_rings(source);
+  const auto rois = detail::roi_candidates(rings, detail::gaussian_curvature(source, rings),
+                                           detail::gaussian_curvature(target, rings), options.roi);
+  stats.times.emplace_back("curvature+roi", timer.seconds());
+  stats.n_candidates = static_cast<int>(rois.candidates.size());
+  stats.n_seeds = rois.n_seeds;
+  stats.sigma = rois.sigma;
+  stats.epsilon = rois.epsilon;
+  if (rois.candidates.empty()) {
+    result.invalid_reason = "degenerate ROI: no vertex has the same Gaussian curvature in both poses";
+    fill_stats(result, source, target, rois);
+    return result;
+  }
+
+  timer.reset();
+  if (options.roi_choice == RoiChoice::LargestArea) {
+    stats.chosen_candidate = 0;
+    result.curvature_roi = rois.candidates[0].vertices;
+    const RigidFitResult fit = fit_rigid_motion(source.V, target.V, result.curvature_roi, options.fit);
+    stats.times.emplace_back("fit", timer.seconds());
+    result.roi = result.curvature_roi;
+    result.valid = fit.valid;
+    result.motion = fit.motion;
+    if (!fit.valid) result.invalid_reason = "degenerate ROI: " + fit.invalid_reason;
+  } else {
+    const double tolerance = options.inlier_distance_rel * stats.diagonal;
+    const int n_tried = std::min<int>(options.n_candidates, static_cast<int>(rois.candidates.size()));
+    Consensus best;
+    std::string first_reason;
+    for (int c = 0; c < n_tried; ++c) {
+      Consensus consensus = grow_consensus(source, target, rois.candidates[static_cast<size_t>(c)].vertices,
+                                           rois.area, tolerance, options);
+      if (!consensus.fit.valid) {
+        if (first_reason.empty()) first_reason = consensus.fit.invalid_reason;
+        continue;
+      }
+      logger().debug("registration: candidate {} ({} vertices) -> consensus {} vertices, area {:.4g}", c,
+                     rois.candidates[static_cast<size_t>(c)].vertices.size(), consensus.vertices.size(),
+                     consensus.area);
+      if (!best.fit.valid || consensus.area > best.area) {
+        best = std::move(consensus);
+        stats.chosen_candidate = c;
+      }
+    }
+    stats.times.emplace_back("choice+fit", timer.seconds());
+    if (best.fit.valid) {
+      result.valid = true;
+      result.motion = best.fit.motion;
+      result.roi = std::move(best.vertices);
+      result.curvature_roi = rois.candidates[static_cast<size_t>(stats.chosen_candidate)].vertices;
+    } else {
+      result.curvature_roi = rois.candidates[0].vertices;
+      result.roi = result.curvature_roi;
+      result.invalid_reason = "degenerate ROI: " + first_reason;
+    }
+  }
+  fill_stats(result, source, target, rois);
+  return result;
+}
+
+std::vector<PoseRegistrationResult> register_sequence(const TriMesh& reference, std::span<const TriMesh> poses,
+                                                      const PoseRegistrationOptions& options) {
+  options.validate();
+  for (size_t i = 0; i < poses.size(); ++i)
+    check_same_connectivity(poses[i], reference, fmt::format("pose {}", i + 1), "the reference");
+  std::vector<PoseRegistrationResult> results(poses.size());
+  // One pose per task; each registration is deterministic, so the results are too.
+  tbb::parallel_for(size_t{0}, poses.size(), [&](size_t i) { results[i] = register_poses(poses[i], reference, options); });
+  return results;
+}
+
+}  // namespace polyskel::registration
