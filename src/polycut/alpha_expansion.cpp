@@ -1,0 +1,192 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/polycut/alpha_expansion.h"
+
+#include <maxflow.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "polyskel/core/error.h"
+#include "polyskel/polycut/labeling.h"
+
+namespace polyskel::polycut {
+
+double LabelingEnergy::pair_cost(size_t pair, int label_p, int label_q) const {
+  if (label_p == label_q) return 0.0;
+  if (are_opposite(label_p, label_q)) return kHardCost;
+  return pair_weights[pair];
+}
+
+double LabelingEnergy::evaluate(const Eigen::VectorXi& labels) const {
+  double total = 0.0;
+  for (int p = 0; p < n_nodes(); ++p) total += unary(p, labels(p));
+  for (size_t i = 0; i < pairs.size(); ++i)
+    total += pair_cost(i, labels(pairs[i][0]), labels(pairs[i][1]));
+  return total;
+}
+
+namespace {
+
+using Graph = maxflow::Graph<double, double, double>;
+
+/// Incidence of pairs per node, so each move only visits the pairs of its free nodes.
+struct PairIncidence {
+  std::vector<int> offsets, pair_index;
+  PairIncidence(const LabelingEnergy& energy) {
+    const int n = energy.n_nodes();
+    offsets.assign(static_cast<size_t>(n) + 1, 0);
+    for (const auto& pq : energy.pairs) ++offsets[static_cast<size_t>(pq[0]) + 1], ++offsets[static_cast<size_t>(pq[1]) + 1];
+    for (int i = 0; i < n; ++i) offsets[static_cast<size_t>(i) + 1] += offsets[static_cast<size_t>(i)];
+    pair_index.resize(static_cast<size_t>(offsets.back()));
+    std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
+    for (size_t i = 0; i < energy.pairs.size(); ++i) {
+      pair_index[static_cast<size_t>(cursor[static_cast<size_t>(energy.pairs[i][0])]++)] = static_cast<int>(i);
+      pair_index[static_cast<size_t>(cursor[static_cast<size_t>(energy.pairs[i][1])]++)] = static_cast<int>(i);
+    }
+  }
+};
+
+class ExpansionSolver {
+ public:
+  ExpansionSolver(const LabelingEnergy& energy, std::span<const std::uint8_t> active)
+      : energy_(energy), incidence_(energy), node_of_(static_cast<size_t>(energy.n_nodes()), -1) {
+    for (int p = 0; p < energy.n_nodes(); ++p)
+      if (active.empty() || active[static_cast<size_t>(p)]) free_nodes_.push_back(p);
+  }
+
+  /// One expansion move towards `alpha`; returns true when it lowered the energy.
+  bool expand(int alpha, Eigen::VectorXi& labels) {
+    movable_.clear();
+    const int anti_alpha = opposite_label(alpha);
+    for (int p : free_nodes_) {
+      if (labels(p) == alpha || labels(p) == anti_alpha) continue;
+      if (energy_.unary(p, alpha) >= LabelingEnergy::kHardCost) continue;
+      if (touches_label(p, anti_alpha, labels)) continue;
+      movable_.push_back(p);
+    }
+    if (movable_.empty()) return false;
+    for (size_t i = 0; i < movable_.size(); ++i) node_of_[static_cast<size_t>(movable_[i])] = static_cast<int>(i);
+
+    Graph graph(static_cast<int>(movable_.size()), static_cast<int>(movable_.size()) * 8);
+    graph.add_node(static_cast<int>(movable_.size()));
+    for (size_t i = 0; i < movable_.size(); ++i) {
+      const int p = movable_[i];
+      // x_p = 1 (sink side) means "switch to alpha": the source edge is cut and paid.
+      const double switch_cost = energy_.unary(p, alpha), keep_cost = energy_.unary(p, labels(p));
+      const double shift = std::min(switch_cost, keep_cost);  // biased costs may be negative
+      graph.add_tweights(static_cast<int>(i), switch_cost - shift, keep_cost - shift);
+    }
+    for (int p : movable_) {
+      const int node_p = node_of_[static_cast<size_t>(p)];
+      for (int k = incidence_.offsets[static_cast<size_t>(p)]; k < incidence_.offsets[static_cast<size_t>(p) + 1]; ++k) {
+        const auto pair = static_cast<size_t>(incidence_.pair_index[static_cast<size_t>(k)]);
+        const int a = energy_.pairs[pair][0], b = energy_.pairs[pair][1];
+        const int q = a == p ? b : a;
+        const int node_q = node_of_[static_cast<size_t>(q)];
+        if (node_q >= 0 && q < p) continue;  // a pair of two movable nodes is added once
+        if (node_q < 0) {
+          // q keeps its label: the pair is a unary term on p.
+          add_unary(graph, node_p, energy_.pair_cost(pair, alpha, labels(q)) -
+                                       energy_.pair_cost(pair, labels(p), labels(q)));
+          continue;
+        }
+        add_pairwise(graph, pair, p, q, node_p, node_q, alpha, labels);
+      }
+    }
+    graph.maxflow();
+
+    Eigen::VectorXi proposal = labels;
+    bool changed = false;
+    for (size_t i = 0; i < movable_.size(); ++i)
+      if (graph.what_segment(static_cast<int>(i)) == Graph::SINK) {
+        proposal(movable_[i]) = alpha;
+        changed = true;
+      }
+    for (int p : movable_) node_of_[static_cast<size_t>(p)] = -1;
+    if (!changed) return false;
+    const double before = local_energy(labels), after = local_energy(proposal);
+    if (!(after < before - 1e-12 * std::max(1.0, std::abs(before)))) return false;
+    labels = std::move(proposal);
+    return true;
+  }
+
+  /// Energy restricted to the terms a move can change (unaries and pairs of free nodes).
+  double local_energy(const Eigen::VectorXi& labels) const {
+    double total = 0.0;
+    for (int p : free_nodes_) total += energy_.unary(p, labels(p));
+    for (size_t i = 0; i < energy_.pairs.size(); ++i) total += energy_.pair_cost(i, labels(energy_.pairs[i][0]), labels(energy_.pairs[i][1]));
+    return total;
+  }
+
+ private:
+  /// Does p share a pair with a node labelled `label`?
+  bool touches_label(int p, int label, const Eigen::VectorXi& labels) const {
+    for (int k = incidence_.offsets[static_cast<size_t>(p)]; k < incidence_.offsets[static_cast<size_t>(p) + 1]; ++k) {
+      const auto& pq = energy_.pairs[static_cast<size_t>(incidence_.pair_index[static_cast<size_t>(k)])];
+      if (labels(pq[0] == p ? pq[1] : pq[0]) == label) return true;
+    }
+    return false;
+  }
+
+  /// Pair of two movable nodes. Neither is labelled alpha's opposite nor touches such a
+  /// node (see expand), so switching never violates the opposite-label rule and only the
+  /// Potts part remains, submodular for any current labelling [BVZ01]:
+  /// E = e00 + (e10 - e00) x_p + (e11 - e10) x_q + (e01 + e10 - e00 - e11) (1 - x_p) x_q.
+  void add_pairwise(Graph& graph, size_t pair, int p, int q, int node_p, int node_q, int alpha,
+                    const Eigen::VectorXi& labels) const {
+    const double w = energy_.pair_weights[pair];
+    const int lp = labels(p), lq = labels(q);
+    // Keeping an opposite pair (an infeasible start) costs K; either switch removes it.
+    const double e00 = are_opposite(lp, lq) ? LabelingEnergy::kHardCost : (lp != lq ? w : 0.0);
+    const double e01 = lp != alpha ? w : 0.0, e10 = alpha != lq ? w : 0.0;
+    // Truncate e00 when the start is infeasible so the move stays submodular.
+    const double a = std::min(e00, e01 + e10);
+    add_unary(graph, node_p, e10 - a);
+    add_unary(graph, node_q, -e10);
+    const double coupling = e01 + e10 - a;
+    if (coupling > 0.0) graph.add_edge(node_p, node_q, coupling, 0.0);
+  }
+  static void add_unary(Graph& graph, int node, double cost_if_switched) {
+    if (cost_if_switched > 0.0)
+      graph.add_tweights(node, cost_if_switched, 0.0);
+    else
+      graph.add_tweights(node, 0.0, -cost_if_switched);
+  }
+
+  const LabelingEnergy& energy_;
+  PairIncidence incidence_;
+  std::vector<int> node_of_;
+  std::vector<int> free_nodes_;
+  std::vector<int> movable_;
+};
+
+}  // namespace
+
+AlphaExpansionStats minimize_by_alpha_expansion(const LabelingEnergy& energy,
+                                                Eigen::VectorXi& labels,
+                                                std::span<const std::uint8_t> active,
+                                                const AlphaExpansionOptions& options) {
+  POLYSKEL_CHECK(labels.size() == energy.n_nodes(), "labelling size mismatch");
+  POLYSKEL_CHECK(energy.pairs.size() == energy.pair_weights.size(), "pair weights size mismatch");
+  AlphaExpansionStats stats;
+  ExpansionSolver solver(energy, active);
+  stats.initial_energy = energy.evaluate(labels);
+  double current = stats.initial_energy;
+  for (int sweep = 0; sweep < options.max_sweeps; ++sweep) {
+    ++stats.sweeps;
+    bool any = false;
+    for (int alpha = 0; alpha < kNumLabels; ++alpha)
+      if (solver.expand(alpha, labels)) {
+        any = true;
+        ++stats.moves_accepted;
+      }
+    const double next = energy.evaluate(labels);
+    const bool small_gain = current - next <= options.relative_tolerance * std::max(1.0, std::abs(current));
+    current = next;
+    if (!any || small_gain) break;
+  }
+  stats.final_energy = current;
+  return stats;
+}
+
+}  // namespace polyskel::polycut

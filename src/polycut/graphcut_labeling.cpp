@@ -1,0 +1,114 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/polycut/graphcut_labeling.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "polyskel/core/error.h"
+#include "polyskel/geometry/mesh_measures.h"
+
+namespace polyskel::polycut {
+
+namespace {
+double gaussian(double x, double sigma) { return std::exp(-0.5 * (x / sigma) * (x / sigma)); }
+}  // namespace
+
+void GraphCutLabelingOptions::validate() const {
+  if (!(compactness >= 0.0)) throw InvalidInputError("compactness must be >= 0");
+  if (!(fidelity_sigma > 0.0)) throw InvalidInputError("fidelity_sigma must be > 0");
+  if (!(compactness_sigma > 0.0)) throw InvalidInputError("compactness_sigma must be > 0");
+}
+
+PolycubeEnergy::PolycubeEnergy(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency,
+                               const GraphCutLabelingOptions& options) {
+  options.validate();
+  const int n_faces = mesh.n_faces();
+  normals_ = geometry::face_normals(mesh);
+  const Eigen::VectorXd areas = geometry::face_areas(mesh);
+  const double mean_area = n_faces > 0 ? areas.mean() : 1.0;
+  face_weights_ = options.area_weighted && mean_area > 0 ? Eigen::VectorXd(areas / mean_area)
+                                                         : Eigen::VectorXd::Ones(n_faces);
+
+  fidelity_.resize(n_faces, kNumLabels);
+  for (int f = 0; f < n_faces; ++f)
+    for (int l = 0; l < kNumLabels; ++l) {
+      const double along = normals_.row(f).dot(label_direction(l).transpose());
+      fidelity_(f, l) = 1.0 - gaussian(along - 1.0, options.fidelity_sigma);
+    }
+
+  // Edge pairs carry the compactness term; vertex-only pairs only the opposite-label rule.
+  double mean_length = 0.0;
+  int n_manifold = 0;
+  for (int e = 0; e < adjacency.n_edges(); ++e)
+    if (adjacency.is_manifold_edge(e)) {
+      mean_length += (mesh.vertex(adjacency.edges(e, 0)) - mesh.vertex(adjacency.edges(e, 1))).norm();
+      ++n_manifold;
+    }
+  mean_length = n_manifold > 0 ? mean_length / n_manifold : 1.0;
+  for (int e = 0; e < adjacency.n_edges(); ++e) {
+    if (!adjacency.is_manifold_edge(e)) continue;
+    const auto faces = adjacency.edge_faces.row(e);
+    const double dihedral = gaussian(normals_.row(faces[0]).dot(normals_.row(faces[1])) - 1.0,
+                                     options.compactness_sigma);
+    const double length = (mesh.vertex(adjacency.edges(e, 0)) - mesh.vertex(adjacency.edges(e, 1))).norm();
+    const double weight = options.area_weighted && mean_length > 0 ? length / mean_length : 1.0;
+    pairs_.push_back({std::min(faces[0], faces[1]), std::max(faces[0], faces[1])});
+    pair_weights_.push_back(options.compactness * dihedral * weight);
+  }
+  for (int f = 0; f < n_faces; ++f)
+    for (int g : geometry::faces_sharing_a_vertex(mesh, adjacency, f)) {
+      if (g <= f) continue;
+      bool shares_edge = false;
+      for (int k = 0; k < 3; ++k) shares_edge |= adjacency.face_faces(f, k) == g;
+      if (shares_edge) continue;
+      pairs_.push_back({f, g});
+      pair_weights_.push_back(0.0);
+    }
+}
+
+LabelingEnergy PolycubeEnergy::make(const Eigen::Matrix<double, Eigen::Dynamic, 6>* bias,
+                                    const std::vector<std::uint8_t>* allowed) const {
+  LabelingEnergy energy;
+  energy.unary = fidelity_;
+  if (bias != nullptr && bias->rows() == fidelity_.rows()) energy.unary += *bias;
+  energy.unary.array().colwise() *= face_weights_.array();
+  if (allowed != nullptr && !allowed->empty())
+    for (int f = 0; f < n_faces(); ++f)
+      for (int l = 0; l < kNumLabels; ++l)
+        if (!((*allowed)[static_cast<size_t>(f)] >> l & 1)) energy.unary(f, l) = LabelingEnergy::kHardCost;
+  energy.pairs = pairs_;
+  energy.pair_weights = pair_weights_;
+  return energy;
+}
+
+double PolycubeEnergy::evaluate(const Labeling& labels) const { return make().evaluate(labels); }
+
+Labeling compute_graphcut_labeling(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency,
+                                   const GraphCutLabelingOptions& options) {
+  const PolycubeEnergy problem(mesh, adjacency, options);
+  const LabelingEnergy energy = problem.make();
+  // A single label everywhere is feasible; start from the one that fits best.
+  Eigen::Matrix<double, 1, 6> totals = energy.unary.colwise().sum();
+  Eigen::Index best = 0;
+  totals.minCoeff(&best);
+  Labeling labels = Labeling::Constant(mesh.n_faces(), static_cast<int>(best));
+  minimize_by_alpha_expansion(energy, labels, {}, options.expansion);
+  return labels;
+}
+
+Labeling compute_closest_axis_labeling(const TriMesh& mesh) {
+  const Eigen::MatrixX3d N = geometry::face_normals(mesh);
+  Labeling labels(mesh.n_faces());
+  for (int f = 0; f < mesh.n_faces(); ++f) {
+    int best = 0;
+    double best_dot = -2.0;
+    for (int l = 0; l < kNumLabels; ++l) {
+      const double d = N.row(f).dot(label_direction(l).transpose());
+      if (d > best_dot) best_dot = d, best = l;
+    }
+    labels(f) = best;
+  }
+  return labels;
+}
+
+}  // namespace polyskel::polycut

@@ -1,0 +1,7 @@
+# Volumetric stages of PolyCut (tets, deformation, positioning, map, hex), owned by the volume work.
+set(POLYCUT_VOLUME_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/tet_meshing.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/polycube_deformation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/polycube_positioning.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/polycube_charts.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/deformation_engine.cpp)
