@@ -1,4 +1,5 @@
-# Placeholder until the render module lands: an empty interface target so dependents configure.
-add_library(polyskel_render INTERFACE)
-add_library(polyskel::render ALIAS polyskel_render)
-target_link_libraries(polyskel_render INTERFACE polyskel::core)
+polyskel_add_module(render
+  SOURCES camera.cpp rasterizer.cpp point_splatting.cpp
+  DEPS polyskel::core
+  PRIVATE_DEPS TBB::tbb fmt::fmt opencv_core opencv_imgproc)
+target_include_directories(polyskel_render SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

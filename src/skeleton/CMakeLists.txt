@@ -1,4 +1,5 @@
-# Placeholder until the skeleton module lands: an empty interface target so dependents configure.
-add_library(polyskel_skeleton INTERFACE)
-add_library(polyskel::skeleton ALIAS polyskel_skeleton)
-target_link_libraries(polyskel_skeleton INTERFACE polyskel::core)
+polyskel_add_module(skeleton
+  SOURCES skeleton_graph.cpp skeleton_io.cpp image_tools.cpp
+  DEPS polyskel::core polyskel::geometry polyskel::render
+  PRIVATE_DEPS TBB::tbb fmt::fmt opencv_core opencv_imgproc)
+target_include_directories(polyskel_skeleton SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

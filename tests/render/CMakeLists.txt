@@ -1,1 +1,1 @@
-# tests for render are listed here as they land
+polyskel_add_test(render SOURCES rasterizer_test.cpp point_splatting_test.cpp DEPS polyskel::render)
