@@ -6,6 +6,7 @@
 
 #include "polycut/detail/deformation_engine.h"
 #include "polycut/detail/polycube_charts.h"
+#include "polycut/detail/tet_untangling.h"
 #include "polyskel/core/error.h"
 #include "polyskel/core/log.h"
 
@@ -17,6 +18,7 @@ void PolycubePositioningOptions::validate() const {
   if (!(soft_planarity_weight > 0.0) || !std::isfinite(soft_planarity_weight))
     throw InvalidInputError("PolycubePositioningOptions.soft_planarity_weight must be > 0");
   if (n_hard_iterations < 1) throw InvalidInputError("PolycubePositioningOptions.n_hard_iterations must be >= 1");
+  if (max_untangle_sweeps < 0) throw InvalidInputError("PolycubePositioningOptions.max_untangle_sweeps must be >= 0");
 }
 
 namespace {
@@ -75,11 +77,16 @@ PolycubePositioningResult position_polycube(const TriMesh& surface, const TetMes
   for (int p = 0; p < charts.n_planes(); ++p)
     result.planes[static_cast<size_t>(p)] = {charts.plane_axis[static_cast<size_t>(p)], plane_coordinates(p)};
   result.planarity_residual = planarity_residual(result.V, charts, result.planes);
+  const detail::UntangleStats untangling =
+      detail::untangle_free_vertices(volume.tets.T, volume.n_surface_vertices, result.V, options.max_untangle_sweeps);
+  result.n_inverted_tets_before_untangling = untangling.n_inverted_before;
   result.n_inverted_tets = count_inverted_tets(result.V, volume.tets.T);
   result.n_flipped_faces = count_flipped_faces(result.V, surface.F, labeling);
-  logger().debug("positioning: normal deviation {:.2f} -> {:.2f} -> {:.2f} deg, {} inverted tets, {} flipped faces",
+  logger().debug("positioning: normal deviation {:.2f} -> {:.2f} -> {:.2f} deg, inverted tets {} -> {} "
+                 "({} untangling sweeps), {} flipped faces",
                  result.normal_deviation_input_deg, result.normal_deviation_deformed_deg,
-                 result.normal_deviation_soft_deg, result.n_inverted_tets, result.n_flipped_faces);
+                 result.normal_deviation_soft_deg, untangling.n_inverted_before, result.n_inverted_tets,
+                 untangling.n_sweeps, result.n_flipped_faces);
   return result;
 }
 

@@ -6,11 +6,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <unordered_map>
 
 #include <fmt/format.h>
 
+#include "polycut/detail/self_intersection.h"
 #include "polyskel/core/error.h"
 #include "polyskel/core/log.h"
 #include "polyskel/geometry/mesh_measures.h"
@@ -133,12 +135,81 @@ Eigen::MatrixX2i match_surface_faces(const TriMesh& surface, const TetMesh& tets
   return result;
 }
 
+/// Splits, at its midpoint, every edge between two surface vertices that is not a surface edge,
+/// until none is left. Without these splits a tet whose four vertices lie on one chart (the
+/// rule near curved or noisy charts) becomes flat when the chart is made planar (§2.5).
+void split_surface_chords(const TriMesh& surface, TetMesh& tets) {
+  const int n_surface = surface.n_vertices();
+  std::vector<std::uint64_t> surface_edges;
+  auto key = [](int a, int b) {
+    return static_cast<std::uint64_t>(std::min(a, b)) << 32 | static_cast<std::uint64_t>(std::max(a, b));
+  };
+  for (int f = 0; f < surface.n_faces(); ++f)
+    for (int k = 0; k < 3; ++k) surface_edges.push_back(key(surface.F(f, k), surface.F(f, (k + 1) % 3)));
+  std::sort(surface_edges.begin(), surface_edges.end());
+  auto is_chord = [&](int a, int b) {
+    return a < n_surface && b < n_surface && !std::binary_search(surface_edges.begin(), surface_edges.end(), key(a, b));
+  };
+  std::vector<Vec3> new_points;
+  std::vector<std::array<int, 4>> cells(static_cast<size_t>(tets.T.rows()));
+  for (int t = 0; t < tets.T.rows(); ++t)
+    for (int k = 0; k < 4; ++k) cells[static_cast<size_t>(t)][static_cast<size_t>(k)] = tets.T(t, k);
+  auto position = [&](int v) {
+    return v < tets.V.rows() ? Vec3(tets.V.row(v).transpose()) : new_points[static_cast<size_t>(v - tets.V.rows())];
+  };
+  // Each pass splits, in a fixed order, chords whose tets no earlier split of the pass touched.
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::unordered_map<std::uint64_t, std::vector<int>> tets_of_chord;
+    for (size_t t = 0; t < cells.size(); ++t)
+      for (int a = 0; a < 4; ++a)
+        for (int b = a + 1; b < 4; ++b) {
+          const int u = cells[t][static_cast<size_t>(a)], w = cells[t][static_cast<size_t>(b)];
+          if (is_chord(u, w)) tets_of_chord[key(u, w)].push_back(static_cast<int>(t));
+        }
+    std::vector<std::uint64_t> chords;
+    for (const auto& entry : tets_of_chord) chords.push_back(entry.first);
+    std::sort(chords.begin(), chords.end());
+    std::vector<char> touched(cells.size(), 0);
+    for (const std::uint64_t chord : chords) {
+      const std::vector<int>& around = tets_of_chord[chord];
+      if (std::any_of(around.begin(), around.end(), [&](int t) { return touched[static_cast<size_t>(t)] != 0; })) continue;
+      const int a = static_cast<int>(chord >> 32), b = static_cast<int>(chord & 0xffffffffu);
+      const int m = static_cast<int>(tets.V.rows() + static_cast<Eigen::Index>(new_points.size()));
+      new_points.push_back(0.5 * (position(a) + position(b)));
+      for (int t : around) {
+        // Replacing a (then b) by the midpoint keeps the orientation: m lies on segment ab.
+        std::array<int, 4> second = cells[static_cast<size_t>(t)];
+        std::replace(cells[static_cast<size_t>(t)].begin(), cells[static_cast<size_t>(t)].end(), a, m);
+        std::replace(second.begin(), second.end(), b, m);
+        touched[static_cast<size_t>(t)] = 1;
+        touched.push_back(1);
+        cells.push_back(second);
+      }
+      changed = true;
+    }
+  }
+  const Eigen::Index n_old = tets.V.rows();
+  tets.V.conservativeResize(n_old + static_cast<Eigen::Index>(new_points.size()), 3);
+  for (size_t i = 0; i < new_points.size(); ++i) tets.V.row(n_old + static_cast<Eigen::Index>(i)) = new_points[i].transpose();
+  tets.T.resize(static_cast<Eigen::Index>(cells.size()), 4);
+  for (size_t t = 0; t < cells.size(); ++t)
+    for (int k = 0; k < 4; ++k) tets.T(static_cast<Eigen::Index>(t), k) = cells[t][static_cast<size_t>(k)];
+}
+
 }  // namespace
 
 TetMeshingResult tetrahedralize_interior(const TriMesh& surface, const TetMeshingOptions& options) {
   options.validate();
   if (surface.n_vertices() < 4 || surface.n_faces() < 4)
     throw InvalidInputError("tetrahedralize_interior: the surface needs at least 4 vertices and 4 triangles");
+  // TetGen 1.5.0 (Debian) crashes instead of throwing when it aborts: refuse what makes it abort.
+  if (const auto crossing = detail::find_self_intersection(surface))
+    throw TopologyError(fmt::format("the surface intersects itself (triangles {} and {})", crossing->first,
+                                    crossing->second));
+  const Eigen::VectorXd areas = geometry::face_areas(surface);
+  for (int f = 0; f < surface.n_faces(); ++f)
+    if (!(areas(f) > 0.0)) throw InvalidInputError(fmt::format("triangle {} is degenerate (zero area)", f));
   tetgenio in;
   tetgenio out;
   fill_plc(surface, in);
@@ -165,6 +236,7 @@ TetMeshingResult tetrahedralize_interior(const TriMesh& surface, const TetMeshin
     for (int k = 0; k < 4; ++k) result.tets.T(t, k) = out.tetrahedronlist[t * out.numberofcorners + k];
     if (tet_signed_volume(result.tets.V, result.tets.T, t) < 0.0) std::swap(result.tets.T(t, 2), result.tets.T(t, 3));
   }
+  if (options.split_surface_chords) split_surface_chords(surface, result.tets);
   result.surface_face_tet = match_surface_faces(surface, result.tets);
   logger().debug("tet meshing: {} vertices ({} interior), {} tets, switches -{}", result.tets.V.rows(),
                  result.tets.V.rows() - surface.n_vertices(), result.tets.T.rows(), switches);

@@ -228,4 +228,15 @@ TriMesh merged(const std::vector<TriMesh>& meshes) {
   return out;
 }
 
+TriMesh superellipsoid(int n, double exponent) {
+  TriMesh mesh = grid_cube(n);
+  for (int v = 0; v < mesh.n_vertices(); ++v) {
+    const Vec3 p = 2.0 * mesh.vertex(v) - Vec3::Ones();
+    double sum = 0.0;
+    for (int c = 0; c < 3; ++c) sum += std::pow(std::abs(p(c)), exponent);
+    mesh.V.row(v) = (p / std::pow(sum, 1.0 / exponent)).transpose();
+  }
+  return mesh;
+}
+
 }  // namespace polyskel::test

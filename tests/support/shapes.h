@@ -40,4 +40,9 @@ TriMesh transformed(const TriMesh& mesh, const Eigen::Matrix3d& rotation, const 
 /// Concatenates meshes into one (several components).
 TriMesh merged(const std::vector<TriMesh>& meshes);
 
+/// Rounded box: grid_cube(n) centred, scaled to [-1,1]^3 and pushed radially onto the
+/// superellipsoid |x|^p + |y|^p + |z|^p = 1 (p = exponent >= 2; p = 2 is a sphere). Its
+/// closest-axis labelling is a valid 6-chart polycube labelling.
+TriMesh superellipsoid(int n, double exponent);
+
 }  // namespace polyskel::test

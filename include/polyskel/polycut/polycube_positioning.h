@@ -12,7 +12,9 @@
 ///
 /// Choices the thesis leaves open: a fixed number of soft iterations at a fixed planarity weight;
 /// charts of one axis that share a vertex share one plane (a valid labelling has none); the hard
-/// solve reuses the rotations of the last soft iteration.
+/// solve reuses the rotations of the last soft iteration. Eq. 2.4 does not prevent inverted tets;
+/// those left are untangled by moving interior vertices (detail/tet_untangling.h, after Escobar
+/// et al. 2003), never the surface.
 
 #include <vector>
 
@@ -28,6 +30,9 @@ struct PolycubePositioningOptions {
   double soft_planarity_weight = 10.0;
   /// Rotation + hard-planarity solves (§2.5, "the final solution").
   int n_hard_iterations = 1;
+  /// Sweeps of interior-vertex untangling when the hard solve leaves inverted tets (0 = none).
+  /// Not in the thesis; the surface (the exact PolyCube) does not move.
+  int max_untangle_sweeps = 200;
   /// @throws InvalidInputError naming the field.
   void validate() const;
 };
@@ -46,6 +51,7 @@ struct PolycubePositioningResult {
   std::vector<PolycubePlane> planes;
   double planarity_residual = 0.0;     ///< max |coordinate - plane| over chart vertices (0 by construction)
   int n_inverted_tets = 0;             ///< signed volume <= 0 in the positioned mesh
+  int n_inverted_tets_before_untangling = 0;  ///< the same right after the hard solve
   int n_flipped_faces = 0;             ///< surface triangles whose normal is not their label direction
   double normal_deviation_input_deg = 0.0;     ///< area-weighted mean angle normal vs label, input
   double normal_deviation_deformed_deg = 0.0;  ///< after the as-is deformation

@@ -9,7 +9,10 @@
 ///  - H. Si, "TetGen, a Delaunay-based quality tetrahedral mesh generator", ACM TOMS 41(2), 2015.
 ///    TetGen 1.5 as packaged by Debian (libtet1.5-dev), switches -p -Y -q -a -z -Q.
 ///
-/// Deviations: none; the thesis does not name the mesher or its quality bounds.
+/// Deviations: the thesis does not name the mesher or its quality bounds. Edges between two surface
+/// vertices through the interior are split (TetMeshingOptions::split_surface_chords). The surface
+/// is checked for self-intersections first: Debian's TetGen 1.5.0 crashes (double free) instead
+/// of throwing when it aborts on one.
 
 #include "polyskel/core/types.h"
 
@@ -23,6 +26,10 @@ struct TetMeshingOptions {
   double max_volume_rel = 1.0;
   /// false: only -p -Y (no Steiner points in the interior: fewest tets, poorest shapes).
   bool quality = true;
+  /// Split every interior edge joining two surface vertices at its midpoint (repeatedly), so that
+  /// each tet keeps an interior vertex: otherwise tets lying on one chart become flat when §2.5
+  /// makes the chart planar. Not in the thesis, which does not discuss its tet mesh.
+  bool split_surface_chords = true;
   /// @throws InvalidInputError naming the field.
   void validate() const;
 };

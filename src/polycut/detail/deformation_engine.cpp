@@ -13,6 +13,8 @@
 #include <fmt/format.h>
 
 #include "polyskel/core/error.h"
+#include "polyskel/core/log.h"
+#include "polyskel/core/timer.h"
 #include "polyskel/polycut/labeling.h"
 
 namespace polyskel::polycut::detail {
@@ -58,7 +60,9 @@ SpdSolver::SpdSolver(SpdSolver&&) noexcept = default;
 SpdSolver& SpdSolver::operator=(SpdSolver&&) noexcept = default;
 
 void SpdSolver::factorize(const SparseMatrix& A, const char* what) {
+  const Timer timer;
   impl_->ldlt.compute(A);
+  logger().debug("factorised {} ({} x {}, {} nonzeros) in {:.3f} s", what, A.rows(), A.cols(), A.nonZeros(), timer.seconds());
   if (impl_->ldlt.info() != Eigen::Success)
     throw SolverError(fmt::format("sparse Cholesky factorisation failed ({})", what));
   // LDLT succeeds on semi-definite matrices too; a non-positive pivot means a singular system
@@ -177,9 +181,10 @@ Rotations DeformationEngine::rotations(const Eigen::MatrixX3d& U) const {
     known.row(c) = Eigen::Map<const Eigen::Matrix<double, 1, 9>>(R.data());
   });
   Rotations result(static_cast<size_t>(n_vertices_));
-  for (int c = 0; c < n_constrained; ++c)
-    result[static_cast<size_t>(constrained_[static_cast<size_t>(c)])] =
-        Eigen::Map<const Eigen::Matrix3d>(known.row(c).data());
+  for (int c = 0; c < n_constrained; ++c) {
+    const Eigen::Matrix<double, 1, 9> row = known.row(c);  // rows of `known` are strided: copy
+    result[static_cast<size_t>(constrained_[static_cast<size_t>(c)])] = Eigen::Map<const Eigen::Matrix3d>(row.data());
+  }
   if (free_.empty()) return result;
   // Harmonic extension of the 9 matrix entries (L_FF X_F = -L_FC X_C), then SO(3) projection.
   const Eigen::MatrixXd rhs = -(free_constrained_ * known);

@@ -1,0 +1,4 @@
+# Tests of the volumetric PolyCut stages.
+set(POLYCUT_VOLUME_TESTS
+  ${CMAKE_CURRENT_LIST_DIR}/tet_meshing_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/polycube_positioning_test.cpp)
