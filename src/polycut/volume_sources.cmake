@@ -6,4 +6,6 @@ set(POLYCUT_VOLUME_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/detail/polycube_charts.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/deformation_engine.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/self_intersection.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/detail/tet_untangling.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/detail/tet_untangling.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/surface_map.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/polycube_volume.cpp)

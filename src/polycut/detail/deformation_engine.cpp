@@ -287,6 +287,23 @@ Eigen::MatrixX3d DeformationEngine::solve_hard_planar(const Eigen::MatrixX3d& U,
   return result;
 }
 
+Eigen::MatrixX3d DeformationEngine::solve_interior(const Eigen::MatrixX3d& target, const Eigen::MatrixX3d& surface_positions) {
+  const auto n_surface = static_cast<int>(surface_positions.rows());
+  const int n_interior = n_vertices_ - n_surface;
+  Eigen::MatrixX3d result(n_vertices_, 3);
+  result.topRows(n_surface) = surface_positions;
+  if (n_interior == 0) return result;
+  if (!has_interior_) {
+    const SparseMatrix L_ii = laplacian_.bottomRightCorner(n_interior, n_interior);
+    interior_surface_ = laplacian_.bottomLeftCorner(n_interior, n_surface);
+    interior_solver_.factorize(L_ii, "Eq. 2.4 with fixed surface");
+    has_interior_ = true;
+  }
+  const Eigen::MatrixX3d b = (laplacian_ * target).bottomRows(n_interior) - interior_surface_ * surface_positions;
+  result.bottomRows(n_interior) = interior_solver_.solve(b);
+  return result;
+}
+
 NormalDeviation normal_deviation(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F, const Eigen::VectorXi& labeling) {
   NormalDeviation result;
   double total_area = 0.0;

@@ -63,6 +63,11 @@ class DeformationEngine {
   [[nodiscard]] Eigen::MatrixX3d solve_hard_planar(const Eigen::MatrixX3d& U, const Rotations& R,
                                                    Eigen::VectorXd* plane_coordinates = nullptr);
 
+  /// Eq. 2.4 for the interior vertices only, with identity rotations: the edge vectors of
+  /// `target` are kept as well as possible while the surface vertices (the first rows) are fixed
+  /// at `surface_positions` (§2.5: "keeping surface vertex positions fixed").
+  [[nodiscard]] Eigen::MatrixX3d solve_interior(const Eigen::MatrixX3d& target, const Eigen::MatrixX3d& surface_positions);
+
   [[nodiscard]] const Eigen::MatrixX2i& edges() const { return edges_; }
 
  private:
@@ -89,6 +94,9 @@ class DeformationEngine {
   std::array<int, 3> hard_n_free_{};
   std::array<Eigen::SparseMatrix<double>, 3> hard_P_;
   std::array<SpdSolver, 3> hard_solvers_;
+  bool has_interior_ = false;
+  SpdSolver interior_solver_;
+  Eigen::SparseMatrix<double> interior_surface_;  // L_IS
 };
 
 /// Area-weighted angle (degrees) between face normals of surface (V, F) and their label

@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file
+/// Pipeline header of the volumetric half of PolyCut (thesis §2.4.3 deformation, §2.5): from a
+/// closed surface and a valid polycube labelling to the tet mesh, the exact PolyCube and the
+/// map onto it. (Quantisation and the hex mesh, §2.5 / Fig. 2.15, are not implemented yet.)
+///
+/// References: see tet_meshing.h, polycube_deformation.h, polycube_positioning.h, surface_map.h.
+
+#include "polyskel/core/progress.h"
+#include "polyskel/core/timer.h"
+#include "polyskel/polycut/surface_map.h"
+
+namespace polyskel::polycut {
+
+struct PolycubeVolumeOptions {
+  TetMeshingOptions tet_meshing;
+  PolycubePositioningOptions positioning;
+  SurfaceMapOptions surface_map;
+  /// @throws InvalidInputError naming the field.
+  void validate() const;
+};
+
+struct PolycubeVolumeResult {
+  TetMesh tets;              ///< tet mesh of the input interior (input surface vertices first)
+  TetMesh polycube_tets;     ///< the same tets at their PolyCube positions: the volumetric map
+  TriMesh polycube;          ///< the PolyCube surface: input connectivity, mapped positions
+  Eigen::VectorXi chart_of_face;
+  std::vector<PolycubePlane> planes;
+  int n_charts = 0;
+  int n_corners = 0;                 ///< surface vertices on three planes
+  int n_polycube_edges = 0;
+  int n_degenerate_polycube_edges = 0;
+  double planarity_residual_rel = 0.0;   ///< max distance chart vertex - plane / input bbox diagonal
+  int n_inverted_tets = 0;               ///< in polycube_tets
+  int n_flipped_faces = 0;               ///< PolyCube triangles not facing their label direction
+  double normal_deviation_input_deg = 0.0;
+  double normal_deviation_deformed_deg = 0.0;
+  double normal_deviation_soft_deg = 0.0;
+  StageTimes times;                      ///< "tet meshing", "positioning", "surface map"
+};
+
+/// Runs tet meshing, positioning and the surface map.
+/// @pre surface closed, manifold, outward oriented, not self-intersecting; labeling a valid
+///   polycube labelling of it (one label per triangle, labeling.h).
+/// @throws InvalidInputError, TopologyError (self-intersection), SolverError.
+PolycubeVolumeResult run_polycube_volume(const TriMesh& surface, const Labeling& labeling,
+                                         const PolycubeVolumeOptions& options = {},
+                                         const ProgressCallback& progress = {});
+
+}  // namespace polyskel::polycut

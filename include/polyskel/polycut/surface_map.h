@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file
+/// The initial map from the input surface onto the exact PolyCube (thesis §2.5): each chart
+/// boundary is mapped onto its PolyCube edge by arc length, each chart interior into its planar
+/// face with mean-value weights (a Tutte embedding with positive weights); then the interior of
+/// the volume is re-solved with the surface fixed (Eq. 2.4 with Dirichlet boundary) and untangled.
+///
+/// References:
+///  - Thesis (Livesu), §2.5 "Positioning and parameterization".
+///  - M.S. Floater, "Mean value coordinates", CAGD 20(1), 2003 (the weights).
+///  - W.T. Tutte, "How to draw a graph", 1963 (bijectivity for convex faces).
+///
+/// Deviations: the thesis embeds chart interiors with [XCGL11] (robust for concave faces); here
+/// the mean-value weights are taken on the positioned surface when the chart is not folded there
+/// (they then reproduce that embedding, so a concave face that was already embedded stays so)
+/// and on the input otherwise. Not yet done: the distortion-reducing map improvement of §2.5.
+
+#include "polyskel/polycut/polycube_positioning.h"
+
+namespace polyskel::polycut {
+
+struct SurfaceMapOptions {
+  /// Untangling sweeps for the volume after the surface moved (see PolycubePositioningOptions).
+  int max_untangle_sweeps = 200;
+  /// @throws InvalidInputError naming the field.
+  void validate() const;
+};
+
+struct SurfaceMapResult {
+  Eigen::MatrixX3d V;            ///< all tet vertices; the first #surface rows are the PolyCube surface
+  int n_flipped_faces = 0;       ///< surface triangles not facing their label direction (or flat)
+  int n_inverted_tets = 0;       ///< after untangling
+  int n_inverted_tets_before_untangling = 0;
+  int n_polycube_edges = 0;      ///< chart boundary chains mapped by arc length
+  int n_degenerate_polycube_edges = 0;  ///< chains whose corners coincide (zero length)
+  double planarity_residual = 0.0;      ///< max distance of a chart vertex to its plane (0 by construction)
+};
+
+/// Maps `surface` onto the PolyCube of `positioned` (position_polycube's result on the same inputs).
+/// @throws InvalidInputError on mismatched inputs; SolverError when a solve fails.
+SurfaceMapResult map_to_polycube(const TriMesh& surface, const TetMeshingResult& volume, const Labeling& labeling,
+                                 const PolycubePositioningResult& positioned, const SurfaceMapOptions& options = {});
+
+}  // namespace polyskel::polycut

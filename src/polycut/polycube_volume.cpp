@@ -1,0 +1,60 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/polycut/polycube_volume.h"
+
+#include <vector>
+
+#include "polyskel/geometry/mesh_measures.h"
+
+namespace polyskel::polycut {
+
+void PolycubeVolumeOptions::validate() const {
+  tet_meshing.validate();
+  positioning.validate();
+  surface_map.validate();
+}
+
+PolycubeVolumeResult run_polycube_volume(const TriMesh& surface, const Labeling& labeling,
+                                         const PolycubeVolumeOptions& options, const ProgressCallback& progress) {
+  options.validate();
+  PolycubeVolumeResult result;
+  Timer timer;
+  report_progress(progress, "tet meshing", 0.0);
+  const TetMeshingResult volume = tetrahedralize_interior(surface, options.tet_meshing);
+  result.times.emplace_back("tet meshing", timer.seconds());
+
+  timer.reset();
+  const PolycubePositioningResult positioned = position_polycube(surface, volume, labeling, options.positioning, progress);
+  result.times.emplace_back("positioning", timer.seconds());
+
+  timer.reset();
+  report_progress(progress, "surface map", 0.0);
+  const SurfaceMapResult map = map_to_polycube(surface, volume, labeling, positioned, options.surface_map);
+  result.times.emplace_back("surface map", timer.seconds());
+  report_progress(progress, "surface map", 1.0);
+
+  result.tets = volume.tets;
+  result.polycube_tets.T = volume.tets.T;
+  result.polycube_tets.V = map.V;
+  result.polycube.F = surface.F;
+  result.polycube.V = map.V.topRows(surface.n_vertices());
+  result.chart_of_face = positioned.chart_of_face;
+  result.planes = positioned.planes;
+  result.n_charts = static_cast<int>(positioned.chart_label.size());
+  // Corners: vertices whose faces carry labels of all three axes.
+  std::vector<int> axes_at_vertex(static_cast<size_t>(surface.n_vertices()), 0);
+  for (int f = 0; f < surface.n_faces(); ++f)
+    for (int k = 0; k < 3; ++k) axes_at_vertex[static_cast<size_t>(surface.F(f, k))] |= 1 << label_axis(labeling(f));
+  for (int mask : axes_at_vertex) result.n_corners += mask == 7 ? 1 : 0;
+  result.n_polycube_edges = map.n_polycube_edges;
+  result.n_degenerate_polycube_edges = map.n_degenerate_polycube_edges;
+  const double diagonal = geometry::bounding_box(surface.V).diagonal();
+  result.planarity_residual_rel = diagonal > 0.0 ? map.planarity_residual / diagonal : 0.0;
+  result.n_inverted_tets = map.n_inverted_tets;
+  result.n_flipped_faces = map.n_flipped_faces;
+  result.normal_deviation_input_deg = positioned.normal_deviation_input_deg;
+  result.normal_deviation_deformed_deg = positioned.normal_deviation_deformed_deg;
+  result.normal_deviation_soft_deg = positioned.normal_deviation_soft_deg;
+  return result;
+}
+
+}  // namespace polyskel::polycut

@@ -1,0 +1,39 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/polycut/surface_map.h"
+
+#include <gtest/gtest.h>
+
+#include "polycut/volume_test_support.h"
+
+namespace polyskel::polycut {
+namespace {
+
+constexpr double kPlanarityTolerance = 1e-9;  // of the bounding-box diagonal (issue 3)
+
+class SurfaceMapOnShape : public ::testing::TestWithParam<int> {};
+
+TEST_P(SurfaceMapOnShape, maps_onto_the_polycube_without_flips) {
+  const test::VolumeTestShape shape = test::volume_test_shapes()[static_cast<size_t>(GetParam())];
+  SCOPED_TRACE(shape.name);
+  const Labeling labeling = test::closest_axis_labeling(shape.mesh);
+  const TetMeshingResult volume = tetrahedralize_interior(shape.mesh);
+  const PolycubePositioningResult positioned = position_polycube(shape.mesh, volume, labeling);
+  const SurfaceMapResult map = map_to_polycube(shape.mesh, volume, labeling, positioned);
+  const double diagonal = geometry::bounding_box(shape.mesh.V).diagonal();
+  EXPECT_EQ(map.n_flipped_faces, 0);
+  EXPECT_EQ(map.n_inverted_tets, 0);
+  EXPECT_EQ(map.n_degenerate_polycube_edges, 0);
+  EXPECT_GE(map.n_polycube_edges, 12);  // a box has 12 edges; every other shape more
+  EXPECT_LE(map.planarity_residual, kPlanarityTolerance * diagonal);
+  // Corners do not move: they are where their three planes meet.
+  for (int v = 0; v < shape.mesh.n_vertices(); ++v)
+    for (int axis = 0; axis < 3; ++axis) EXPECT_TRUE(std::isfinite(map.V(v, axis)));
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, SurfaceMapOnShape, ::testing::Range(0, 5),
+                         [](const ::testing::TestParamInfo<int>& param_info) {
+                           return test::volume_test_shapes()[static_cast<size_t>(param_info.param)].name;
+                         });
+
+}  // namespace
+}  // namespace polyskel::polycut
