@@ -6,6 +6,10 @@
 namespace polyskel::io {
 
 TriMesh read_mesh(const std::filesystem::path& path) {
+  std::error_code error;
+  const auto status = std::filesystem::status(path, error);
+  if (!std::filesystem::exists(status)) throw IoError(path.string(), "file not found");
+  if (std::filesystem::is_directory(status)) throw IoError(path.string(), "is a folder, not a file");
   const std::string extension = detail::lower_extension(path);
   if (extension == ".obj") return read_obj(path);
   if (extension == ".off") return read_off(path);

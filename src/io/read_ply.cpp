@@ -124,6 +124,8 @@ struct PlyLayout {
   int vertex_element = -1, face_element = -1;
   int x = -1, y = -1, z = -1;
   int indices = -1;
+  int red = -1, green = -1, blue = -1;  ///< face colour properties, if any
+  [[nodiscard]] bool has_colors() const { return red >= 0 && green >= 0 && blue >= 0; }
 };
 
 PlyLayout find_layout(const PlyHeader& header, const std::string& path) {
@@ -138,6 +140,11 @@ PlyLayout find_layout(const PlyHeader& header, const std::string& path) {
         if (property.name == "x") layout.x = p;
         if (property.name == "y") layout.y = p;
         if (property.name == "z") layout.z = p;
+      }
+      if (element.name == "face" && !property.is_list) {
+        if (property.name == "red") layout.red = p;
+        if (property.name == "green") layout.green = p;
+        if (property.name == "blue") layout.blue = p;
       }
       if (element.name == "face" && property.is_list &&
           (property.name == "vertex_indices" || property.name == "vertex_index"))
@@ -160,6 +167,15 @@ struct PlySink {
   std::vector<double> xyz;
   std::vector<int> triangles;
   std::vector<int> polygon;
+  std::vector<unsigned char> colors;  ///< rgb per triangle
+  double color[3] = {0, 0, 0};        ///< of the face being read
+  bool float_colors = false;
+
+  /// Remembers property `p` of the face element when it is a colour channel.
+  void face_value(int p, double value) {
+    const int channel = p == layout.red ? 0 : p == layout.green ? 1 : p == layout.blue ? 2 : -1;
+    if (channel >= 0) color[channel] = value;
+  }
 
   void add_polygon(long face, long line) {
     if (polygon.size() < 3) fail(fmt::format("face {} has {} vertices (at least 3 needed)", face, polygon.size()), line);
@@ -167,6 +183,12 @@ struct PlySink {
       if (v < 0 || v >= n_vertices)
         fail(fmt::format("face {} index {} out of range [0, {})", face, v, n_vertices), line);
     detail::append_fan(triangles, polygon.data(), polygon.size());
+    if (!layout.has_colors()) return;
+    for (size_t t = 0; t + 2 < polygon.size(); ++t)
+      for (const double c : color) {
+        const double scaled = float_colors ? c * 255.0 : c;
+        colors.push_back(static_cast<unsigned char>(std::clamp(std::lround(scaled), 0L, 255L)));
+      }
   }
   [[noreturn]] void fail(const std::string& message, long line) const {
     if (line > 0) throw IoError(path, message, line);
@@ -210,6 +232,8 @@ void read_ascii_body(const std::string& bytes, const PlyHeader& header, PlySink&
         } else if (e == sink.layout.vertex_element &&
                    (p == sink.layout.x || p == sink.layout.y || p == sink.layout.z)) {
           sink.xyz.push_back(cursor.real("vertex coordinate"));
+        } else if (e == sink.layout.face_element) {
+          sink.face_value(p, cursor.real("face property"));
         } else {
           skip_ascii_value(cursor);
         }
@@ -261,6 +285,8 @@ void read_binary_body(const std::string& bytes, const PlyHeader& header, PlySink
             if (!std::isfinite(value))
               sink.fail(fmt::format("non-finite coordinate in vertex {}", i), 0);
             sink.xyz.push_back(value);
+          } else if (e == sink.layout.face_element) {
+            sink.face_value(p, value);
           }
         }
       }
@@ -289,11 +315,21 @@ void reorder_coordinates(std::vector<double>& xyz, const PlyLayout& layout) {
 }  // namespace
 
 TriMesh read_ply(const std::filesystem::path& path) {
+  std::optional<FaceColors> ignored;
+  return read_ply(path, ignored);
+}
+
+TriMesh read_ply(const std::filesystem::path& path, std::optional<FaceColors>& face_colors) {
+  face_colors.reset();
   const std::string bytes = detail::read_file_bytes(path);
   const std::string name = path.string();
   PlyHeader header = read_ply_header(bytes, name);
   const PlyLayout layout = find_layout(header, name);
-  PlySink sink{layout, name, 0, {}, {}, {}};
+  PlySink sink{layout, name, 0, {}, {}, {}, {}, {0, 0, 0}, false};
+  if (layout.has_colors()) {
+    const auto& properties = header.elements[layout.face_element].properties;
+    sink.float_colors = !is_integer_type(properties[layout.red].type);
+  }
   const long n_vertices = header.elements[layout.vertex_element].count;
   sink.xyz.reserve(3 * static_cast<size_t>(std::min<long>(n_vertices, static_cast<long>(bytes.size()))));
   // Faces index vertices: the vertex element must come first for the range checks.
@@ -305,6 +341,9 @@ TriMesh read_ply(const std::filesystem::path& path) {
     read_binary_body(bytes, header, sink);
   if (sink.n_vertices == 0) throw IoError(name, "no vertices in file");
   reorder_coordinates(sink.xyz, layout);
+  if (layout.has_colors())
+    face_colors = Eigen::Map<const Eigen::Matrix<unsigned char, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+        sink.colors.data(), static_cast<Eigen::Index>(sink.colors.size() / 3), 3);
   return detail::make_mesh(sink.xyz, sink.triangles);
 }
 

@@ -8,7 +8,10 @@
 
 #include <filesystem>
 
+#include <optional>
+
 #include "polyskel/core/types.h"
+#include "polyskel/io/face_colors.h"
 
 namespace polyskel::io {
 
@@ -21,6 +24,10 @@ TriMesh read_mesh(const std::filesystem::path& path);
 TriMesh read_obj(const std::filesystem::path& path);
 TriMesh read_off(const std::filesystem::path& path);
 TriMesh read_ply(const std::filesystem::path& path);
+/// read_ply that also returns the per-face red/green/blue properties when the file has them
+/// (integer 0..255, or float 0..1 scaled to 0..255; a fan-triangulated polygon's triangles
+/// share its colour); `face_colors` is reset otherwise.
+TriMesh read_ply(const std::filesystem::path& path, std::optional<FaceColors>& face_colors);
 TriMesh read_stl(const std::filesystem::path& path);
 TriMesh read_xyz(const std::filesystem::path& path);
 

@@ -8,11 +8,9 @@
 #include <optional>
 
 #include "polyskel/core/types.h"
+#include "polyskel/io/face_colors.h"
 
 namespace polyskel::io {
-
-/// #F x 3 per-face colours, 0..255.
-using FaceColors = Eigen::Matrix<unsigned char, Eigen::Dynamic, 3>;
 
 /// Writes by extension: .obj, .off, .ply (binary little endian), .stl (binary). @throws IoError
 void write_mesh(const std::filesystem::path& path, const TriMesh& mesh);

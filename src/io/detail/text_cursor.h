@@ -96,7 +96,12 @@ class TextCursor {
   /// Bytes consumed so far.
   [[nodiscard]] size_t position() const { return static_cast<size_t>(p_ - begin_); }
 
-  [[noreturn]] void fail(const std::string& message) const { throw IoError(path_, message, line_); }
+  /// Throws IoError at the current line; at the end of a file that ends with a newline, the
+  /// current line is the (non-existent) one after it, so the last real line is named.
+  [[noreturn]] void fail(const std::string& message) const {
+    const bool past_last_newline = p_ == end_ && p_ != begin_ && p_[-1] == '\n' && line_ > 1;
+    throw IoError(path_, message, past_last_newline ? line_ - 1 : line_);
+  }
 
   static std::string clip(std::string_view token) {
     return token.size() <= 40 ? std::string(token) : std::string(token.substr(0, 40)) + "...";
