@@ -66,6 +66,7 @@ TEST(ReadObj, MalformedFilesNameFileAndLine) {
   check("short_vertex.obj", "v 0 0\n", "3 coordinates", 1);
   check("nan.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nf 1 2 3\n", "non-finite", 3);
   check("inf.obj", "v 0 0 0\nv 1 0 inf\n", "non-finite", 2);
+  check("overflow.obj", "v 0 0 0\nv 1 0 1e999\n", "non-finite", 2);
   check("zero_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n", "index 0", 4);
   check("out_of_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 4\n", "out of range", 5);
   check("negative_range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n", "out of range", 4);
@@ -315,6 +316,11 @@ TEST(ReadXyz, PointsWithAndWithoutNormals) {
   ASSERT_EQ(mesh.n_vertices(), 3);
   EXPECT_EQ(mesh.n_faces(), 0);
   EXPECT_EQ(mesh.V.row(2), Eigen::RowVector3d(-1e-3, 2, 3.5));
+  const TriMesh counted = read_xyz(dir.write("counted.xyz", "2\n1 2 3 0 0 1\n4 5 6 0 1 0\n"));
+  EXPECT_EQ(counted.n_vertices(), 2);
+  EXPECT_EQ(counted.V.row(1), Eigen::RowVector3d(4, 5, 6));
+  const auto short_count = dir.write("short.xyz", "3\n1 2 3\n4 5 6\n");
+  expect_io_error([&] { (void)read_xyz(short_count); }, short_count, "declares 3 points", 3);
   const auto bad = dir.write("bad.xyz", "1 2 3\n4 5\n");
   expect_io_error([&] { (void)read_xyz(bad); }, bad, "found 2 values", 2);
   const auto nan = dir.write("nan.xyz", "1 2 3\n4 5 nan\n");
