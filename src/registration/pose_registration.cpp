@@ -25,6 +25,11 @@ void PoseRegistrationOptions::validate() const {
   if (!(inlier_distance_rel > 0.0 && std::isfinite(inlier_distance_rel)))
     throw InvalidInputError(
         fmt::format("PoseRegistrationOptions.inlier_distance_rel must be > 0, got {}", inlier_distance_rel));
+  if (!(inlier_factor >= 0.0 && std::isfinite(inlier_factor)))
+    throw InvalidInputError(fmt::format("PoseRegistrationOptions.inlier_factor must be >= 0, got {}", inlier_factor));
+  if (!(min_candidate_area_ratio >= 0.0 && min_candidate_area_ratio <= 1.0))
+    throw InvalidInputError(fmt::format("PoseRegistrationOptions.min_candidate_area_ratio must be in [0,1], got {}",
+                                        min_candidate_area_ratio));
   if (max_consensus_rounds < 1)
     throw InvalidInputError(
         fmt::format("PoseRegistrationOptions.max_consensus_rounds must be >= 1, got {}", max_consensus_rounds));
@@ -76,23 +81,51 @@ std::vector<int> inliers(const RigidMotion& motion, const TriMesh& source, const
   return result;
 }
 
-/// Fit on the candidate, then refit on its consensus set until the set is stable.
+/// Refits on the inliers of the current fit until the inlier set is stable; the tolerance
+/// may depend on the current fit (tightening).
+/// `accept` may veto a new set (the set then stays as it is).
+template <class Tolerance, class Accept>
+void refit_on_inliers(Consensus& consensus, const TriMesh& source, const TriMesh& target, Tolerance&& tolerance,
+                      Accept&& accept, const PoseRegistrationOptions& options) {
+  for (int round = 0; round < options.max_consensus_rounds; ++round) {
+    std::vector<int> next = inliers(consensus.fit.motion, source, target, tolerance(consensus.fit));
+    if (next == consensus.vertices || !accept(next)) break;
+    RigidFitResult refit = fit_rigid_motion(source.V, target.V, next, options.fit);
+    if (!refit.valid) break;  // keep the last valid fit
+    consensus.fit = refit;
+    consensus.vertices = std::move(next);
+  }
+}
+
+/// Fit on the candidate, then refit on its consensus set (fixed tolerance) until it is stable.
 Consensus grow_consensus(const TriMesh& source, const TriMesh& target, const std::vector<int>& start,
                          const Eigen::VectorXd& area, double tolerance, const PoseRegistrationOptions& options) {
   Consensus consensus;
   consensus.fit = fit_rigid_motion(source.V, target.V, start, options.fit);
   consensus.vertices = start;
   if (!consensus.fit.valid) return consensus;
-  for (int round = 0; round < options.max_consensus_rounds; ++round) {
-    std::vector<int> next = inliers(consensus.fit.motion, source, target, tolerance);
-    if (next == consensus.vertices) break;
-    RigidFitResult refit = fit_rigid_motion(source.V, target.V, next, options.fit);
-    if (!refit.valid) break;  // keep the last valid fit
-    consensus.fit = refit;
-    consensus.vertices = std::move(next);
-  }
+  refit_on_inliers(
+      consensus, source, target, [&](const RigidFitResult&) { return tolerance; },
+      [](const std::vector<int>&) { return true; }, options);
   consensus.area = area_of(consensus.vertices, area);
   return consensus;
+}
+
+/// Tightening of the winner: the fixed tolerance admits the first part of the joints' blend
+/// zones, which tilts the fit slightly; shrinking the tolerance to inlier_factor x the fit's
+/// RMS drops them (an exactly rigid part converges to its exact motion). A round that would
+/// drop more than kMaxTighteningLoss of the set's area is refused: on a part that deforms
+/// smoothly (real poses) repeated tightening would otherwise shrink it to its stiffest corner.
+void tighten(Consensus& consensus, const TriMesh& source, const TriMesh& target, double tolerance,
+             double diagonal, const Eigen::VectorXd& area, const PoseRegistrationOptions& options) {
+  constexpr double kMaxTighteningLoss = 0.1;
+  const double floor = 1e-9 * diagonal;  // round-off level: an exact part keeps all its vertices
+  const double start_area = consensus.area;
+  refit_on_inliers(
+      consensus, source, target,
+      [&](const RigidFitResult& fit) { return std::min(tolerance, std::max(options.inlier_factor * fit.rms, floor)); },
+      [&](const std::vector<int>& next) { return area_of(next, area) >= (1.0 - kMaxTighteningLoss) * start_area; },
+      options);
 }
 
 void fill_stats(PoseRegistrationResult& result, const TriMesh& source, const TriMesh& target,
@@ -149,7 +182,12 @@ PoseRegistrationResult register_poses(const TriMesh& source, const TriMesh& targ
     if (!fit.valid) result.invalid_reason = "degenerate ROI: " + fit.invalid_reason;
   } else {
     const double tolerance = options.inlier_distance_rel * stats.diagonal;
-    const int n_tried = std::min<int>(options.n_candidates, static_cast<int>(rois.candidates.size()));
+    // Candidates much smaller than the largest are not tried: a small part is nearly always
+    // rigid (a head, a hoof) and would win the consensus on poses whose body flexes.
+    int n_tried = std::min<int>(options.n_candidates, static_cast<int>(rois.candidates.size()));
+    while (n_tried > 1 && rois.candidates[static_cast<size_t>(n_tried - 1)].area <
+                              options.min_candidate_area_ratio * rois.candidates[0].area)
+      --n_tried;
     Consensus best;
     std::string first_reason;
     for (int c = 0; c < n_tried; ++c) {
@@ -167,6 +205,8 @@ PoseRegistrationResult register_poses(const TriMesh& source, const TriMesh& targ
         stats.chosen_candidate = c;
       }
     }
+    if (best.fit.valid && options.inlier_factor > 0.0)
+      tighten(best, source, target, tolerance, stats.diagonal, rois.area, options);
     stats.times.emplace_back("choice+fit", timer.seconds());
     if (best.fit.valid) {
       result.valid = true;

@@ -34,6 +34,12 @@ PoseRegistrationOptions thesis_options() {
   return options;
 }
 
+PoseRegistrationOptions consensus_options() {
+  PoseRegistrationOptions options;
+  options.roi_choice = RoiChoice::Consensus;
+  return options;
+}
+
 class PoseRegistrationTest : public ::testing::Test {
  protected:
   void SetUp() override { set_log_level(spdlog::level::warn); }
@@ -45,7 +51,7 @@ TEST_F(PoseRegistrationTest, random_rigid_motions_are_recovered_exactly) {
   for (int trial = 0; trial < 100; ++trial) {
     const RigidMotion truth{test::random_rotation(rng), test::random_translation(rng, 10.0)};
     const TriMesh target = test::transformed(pose, truth.rotation, truth.translation);
-    for (const auto& options : {PoseRegistrationOptions{}, thesis_options()}) {
+    for (const auto& options : {consensus_options(), thesis_options()}) {
       const auto result = register_poses(pose, target, options);
       ASSERT_TRUE(result.valid) << result.invalid_reason;
       EXPECT_LT(max_vertex_error(pose, result.motion, truth), kExactRel * diagonal(pose)) << "trial " << trial;
@@ -111,13 +117,14 @@ void expect_articulated_recovery(const ArticulatedCase& c, const PoseRegistratio
 
 TEST_F(PoseRegistrationTest, articulated_tubes_align_on_the_body) {
   for (bool both : {false, true}) {
-    expect_articulated_recovery(tube_case(both), PoseRegistrationOptions{}, 3);
-    expect_articulated_recovery(tube_case(both), thesis_options(), 3);  // the thesis' choice works here
+    expect_articulated_recovery(tube_case(both), thesis_options(), 3);
+    expect_articulated_recovery(tube_case(both), consensus_options(), 3);
   }
 }
 
 TEST_F(PoseRegistrationTest, articulated_flat_shape_needs_consensus) {
-  expect_articulated_recovery(voxel_star_case(), PoseRegistrationOptions{}, 3);
+  // The thesis' largest ROI spans the flat arms here (bench: 4.5 degrees off); consensus works.
+  expect_articulated_recovery(voxel_star_case(), consensus_options(), 3);
 }
 
 TEST_F(PoseRegistrationTest, degenerate_roi_is_reported) {
@@ -127,7 +134,7 @@ TEST_F(PoseRegistrationTest, degenerate_roi_is_reported) {
   for (int i = 0; i < 6; ++i) line.V.row(i) = Vec3(i, 0.5 * i, 0).transpose();
   line.F.resize(4, 3);
   line.F << 0, 1, 2, 1, 3, 2, 2, 3, 4, 3, 5, 4;
-  for (const auto& options : {PoseRegistrationOptions{}, thesis_options()}) {
+  for (const auto& options : {consensus_options(), thesis_options()}) {
     const auto result = register_poses(line, line, options);
     EXPECT_FALSE(result.valid);
     EXPECT_NE(result.invalid_reason.find("degenerate ROI"), std::string::npos) << result.invalid_reason;
@@ -170,11 +177,11 @@ TEST_F(PoseRegistrationTest, same_result_with_one_and_two_threads) {
   PoseRegistrationResult one, two;
   {
     ThreadLimit limit(1);
-    one = register_poses(c.mesh, target);
+    one = register_poses(c.mesh, target, consensus_options());
   }
   {
     ThreadLimit limit(2);
-    two = register_poses(c.mesh, target);
+    two = register_poses(c.mesh, target, consensus_options());
   }
   EXPECT_EQ(one.motion.matrix(), two.motion.matrix());
   EXPECT_EQ(one.roi, two.roi);

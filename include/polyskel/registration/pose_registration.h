@@ -32,20 +32,32 @@ enum class RoiChoice {
   /// Beyond the thesis: each of the `n_candidates` largest candidates is fitted, then grown to
   /// its consensus set (all vertices the fit moves close to their target, refitted until the set
   /// is stable); the candidate whose consensus set has the largest area wins, and the final fit
-  /// uses that set. Guards against a large ROI that spans a moving limb or lies on one.
+  /// uses that set, tightened (see inlier_factor). Guards against a large ROI that spans a
+  /// moving limb or lies on one.
   Consensus,
 };
 
 struct PoseRegistrationOptions {
   RoiOptions roi;                          ///< Eq. A.1-A.3
   RigidFitOptions fit;                     ///< Eq. A.5-A.10
-  RoiChoice roi_choice = RoiChoice::Consensus;  ///< see RoiChoice; the thesis is LargestArea
+  /// See RoiChoice. Default: the thesis' LargestArea. Consensus is better on piecewise-flat
+  /// shapes (flat faces keep zero curvature when bent, so the largest ROI spans moving parts)
+  /// but on the Sumner horse/cat poses, whose bodies flex, it drifts to small stiff parts:
+  /// measurements in docs/registration.md.
+  RoiChoice roi_choice = RoiChoice::LargestArea;
   /// Consensus: number of largest candidate ROIs that are fitted and grown. Default 5.
   int n_candidates = 5;
+  /// Consensus: only candidates with at least this fraction of the largest candidate's area
+  /// are tried. Default 0.25.
+  double min_candidate_area_ratio = 0.25;
   /// Consensus: a vertex is an inlier of a fit when its residual |T(v) - v'| is at most this
   /// fraction of the target's bounding-box diagonal. One tolerance for every candidate, so
   /// their consensus areas compare fairly. Default 0.005 (0.5% of the diagonal).
   double inlier_distance_rel = 0.005;
+  /// Consensus, last step: the winning set is tightened to the vertices whose residual is at
+  /// most inlier_factor x the RMS of the current fit (refitted until stable), so the blend
+  /// zones of the joints do not tilt the fit. 0 disables the step. Default 3.
+  double inlier_factor = 3.0;
   /// Consensus: maximum refit rounds per candidate. Default 20.
   int max_consensus_rounds = 20;
 

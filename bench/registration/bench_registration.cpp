@@ -1,0 +1,265 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// bench_registration: pose registration (thesis Appendix A, LargestArea and Consensus ROI
+// choices) against a point-to-point ICP started from the identity.
+//
+//   polyskel_bench_registration synthetic            generated articulated pairs, known answer
+//   polyskel_bench_registration sequence DIR [REF]   every pose of DIR aligned to its reference
+//   polyskel_bench_registration speed A B [LEVELS]   A and B 1-to-4 subdivided LEVELS times (2)
+//
+// Prints plain tables on stdout. Times are wall-clock, median of several runs.
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "polyskel/core/log.h"
+#include "polyskel/core/timer.h"
+#include "polyskel/geometry/mesh_measures.h"
+#include "polyskel/io/read_mesh.h"
+#include "polyskel/registration/icp.h"
+#include "polyskel/registration/pose_registration.h"
+#include "registration/articulated_pose.h"
+#include "support/shapes.h"
+
+namespace fs = std::filesystem;
+using namespace polyskel;
+using namespace polyskel::registration;
+
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+PoseRegistrationOptions with_choice(RoiChoice choice) {
+  PoseRegistrationOptions options;
+  options.roi_choice = choice;
+  return options;
+}
+
+template <class F>
+double median_seconds(int runs, F&& f) {
+  std::vector<double> times;
+  for (int i = 0; i < runs; ++i) {
+    Timer timer;
+    f();
+    times.push_back(timer.seconds());
+  }
+  std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
+}
+
+struct Case {
+  std::string name;
+  TriMesh mesh;
+  std::vector<test::Joint> joints;
+};
+
+std::vector<Case> synthetic_cases() {
+  std::vector<Case> cases;
+  const TriMesh tube = test::bumpy_tube(120, 24);
+  cases.push_back({"tube, 1 limb 50deg", tube, {{Vec3(0.5, 0, 0), Vec3::UnitX(), Vec3::UnitZ(), 50 * kDegree, 0.1}}});
+  cases.push_back({"tube, 2 limbs", tube,
+                   {{Vec3(0.5, 0, 0), Vec3::UnitX(), Vec3::UnitZ(), 50 * kDegree, 0.1},
+                    {Vec3(-0.5, 0, 0), -Vec3::UnitX(), Vec3(0, 1, 1).normalized(), -35 * kDegree, 0.1}}});
+  std::vector<std::array<int, 3>> voxels;
+  for (int x = 0; x < 6; ++x)
+    for (int y = 0; y < 6; ++y)
+      for (int z = 0; z < 2; ++z) voxels.push_back({x, y, z});
+  for (int i = 0; i < 3; ++i)
+    for (int a = 2; a < 4; ++a)
+      for (int z = 0; z < 2; ++z) {
+        voxels.push_back({6 + i, a, z});
+        voxels.push_back({-1 - i, a, z});
+        voxels.push_back({a, 6 + i, z});
+        voxels.push_back({a, -1 - i, z});
+      }
+  cases.push_back({"voxel star, 2 arms", test::voxel_surface(voxels, 3),
+                   {{Vec3(6.6, 3, 1), Vec3::UnitX(), Vec3::UnitY(), 40 * kDegree, 0.5},
+                    {Vec3(3, 6.6, 1), Vec3::UnitY(), Vec3::UnitZ(), -45 * kDegree, 0.5}}});
+  return cases;
+}
+
+int run_synthetic() {
+  fmt::print("{:<24} {:<12} {:>7} {:>12} {:>14} {:>10} {:>9}\n", "case", "method", "motion", "rot.err(deg)",
+             "unbent RMS/diag", "ROI frac", "ms");
+  for (const Case& c : synthetic_cases()) {
+    const TriMesh bent = test::bend(c.mesh, c.joints);
+    const auto unbent = test::unbent_vertices(c.mesh, c.joints);
+    std::mt19937_64 rng(1);
+    for (const char* motion_kind : {"small", "random"}) {
+      RigidMotion truth;
+      if (std::string(motion_kind) == "small")
+        truth = {Eigen::AngleAxisd(10 * kDegree, Vec3(1, 1, 1).normalized()).toRotationMatrix(), Vec3(0.05, 0.02, 0)};
+      else
+        truth = {test::random_rotation(rng), test::random_translation(rng, 2.0)};
+      const TriMesh target = test::transformed(bent, truth.rotation, truth.translation);
+      const double diagonal = geometry::bounding_box(target.V).diagonal();
+      auto report = [&](const char* method, const RigidMotion& motion, double roi_fraction, double seconds) {
+        const double rms = rms_distance(apply_rigid_motion(motion, c.mesh.V), target.V, unbent);
+        fmt::print("{:<24} {:<12} {:>7} {:>12.4f} {:>14.2e} {:>10.3f} {:>9.2f}\n", c.name, method, motion_kind,
+                   test::rotation_error_degrees(motion.rotation, truth.rotation), rms / diagonal, roi_fraction,
+                   1e3 * seconds);
+      };
+      for (auto [name, choice] : {std::pair{"thesis", RoiChoice::LargestArea}, std::pair{"consensus", RoiChoice::Consensus}}) {
+        PoseRegistrationResult result;
+        const double seconds = median_seconds(5, [&] { result = register_poses(c.mesh, target, with_choice(choice)); });
+        report(name, result.motion, result.stats.roi_area_fraction, seconds);
+      }
+      IcpResult icp;
+      const double seconds = median_seconds(3, [&] { icp = icp_point_to_point(c.mesh.V, target.V); });
+      report("icp", icp.motion, 1.0, seconds);
+    }
+  }
+  return 0;
+}
+
+/// The reference of a pose folder: a file whose name contains "reference", else the first.
+fs::path find_reference(const std::vector<fs::path>& files) {
+  for (const auto& f : files)
+    if (f.filename().string().find("reference") != std::string::npos) return f;
+  return files.front();
+}
+
+int run_sequence(const fs::path& folder, const std::string& reference_name) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(folder))
+    if (entry.path().extension() == ".obj") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) return fmt::print(stderr, "no .obj in {}\n", folder.string()), 1;
+  const fs::path reference_path = reference_name.empty() ? find_reference(files) : folder / reference_name;
+  const TriMesh reference = io::read_mesh(reference_path);
+  const double diagonal = geometry::bounding_box(reference.V).diagonal();
+  fmt::print("reference {} ({} vertices), diagonal {:.4g}\n", reference_path.filename().string(), reference.n_vertices(),
+             diagonal);
+  fmt::print("{:<22} | {:>8} {:>9} {:>9} {:>7} | {:>8} {:>9} {:>9} {:>7} | {:>9} {:>9} {:>7} | {:>9}\n", "pose",
+             "thesis", "RMSroi%", "RMSall%", "ms", "consens", "RMSroi%", "RMSall%", "ms", "ICP RMSall%",
+             "ICP(M)%", "ms", "cons.dR");
+  fmt::print("{:<22} | {:>8} {:>9} {:>9} {:>7} | {:>8} {:>9} {:>9} {:>7} | {:>9} {:>9} {:>7} | {:>9}\n", "",
+             "ROIfrac", "", "", "", "ROIfrac", "", "", "", "", "", "", "deg");
+  std::mt19937_64 rng(7);
+  for (const auto& path : files) {
+    if (path == reference_path) continue;
+    const TriMesh pose = io::read_mesh(path);
+    PoseRegistrationResult thesis, consensus;
+    const double t_thesis = median_seconds(3, [&] { thesis = register_poses(pose, reference, with_choice(RoiChoice::LargestArea)); });
+    const double t_consensus = median_seconds(3, [&] { consensus = register_poses(pose, reference, with_choice(RoiChoice::Consensus)); });
+    // ICP from the identity: once as given (the poses come roughly aligned), once after a
+    // random rigid motion of the pose (what the thesis' tests did).
+    IcpResult icp, icp_moved;
+    const double t_icp = median_seconds(1, [&] { icp = icp_point_to_point(pose.V, reference.V); });
+    const RigidMotion M{test::random_rotation(rng), test::random_translation(rng, 0.5 * diagonal)};
+    const Eigen::MatrixX3d moved = apply_rigid_motion(M, pose.V);
+    icp_moved = icp_point_to_point(moved, reference.V);
+    const double icp_rms = rms_distance(apply_rigid_motion(icp.motion, pose.V), reference.V);
+    const double icp_moved_rms = rms_distance(apply_rigid_motion(icp_moved.motion, moved), reference.V);
+    // Angle between the two ROI choices' rotations.
+    const double choice_gap = test::rotation_error_degrees(thesis.motion.rotation, consensus.motion.rotation);
+    const auto pct = [&](double x) { return 100.0 * x / diagonal; };
+    fmt::print("{:<22} | {:>8.3f} {:>9.3f} {:>9.3f} {:>7.1f} | {:>8.3f} {:>9.3f} {:>9.3f} {:>7.1f} | {:>9.3f} {:>9.3f} {:>7.0f} | {:>9.2f}\n",
+               path.filename().string(), thesis.stats.roi_area_fraction, pct(thesis.stats.rms_roi),
+               pct(thesis.stats.rms_all), 1e3 * t_thesis, consensus.stats.roi_area_fraction, pct(consensus.stats.rms_roi),
+               pct(consensus.stats.rms_all), 1e3 * t_consensus, pct(icp_rms), pct(icp_moved_rms), 1e3 * t_icp, choice_gap);
+    if (!thesis.valid || !consensus.valid) fmt::print("  invalid: {} / {}\n", thesis.invalid_reason, consensus.invalid_reason);
+  }
+  return 0;
+}
+
+/// The candidate ROIs of one pair: area, size and the residual of a rigid fit on each.
+int run_candidates(const fs::path& a, const fs::path& b) {
+  const TriMesh source = io::read_mesh(a), target = io::read_mesh(b);
+  const auto rois = find_roi_candidates(source, target);
+  const double diagonal = geometry::bounding_box(target.V).diagonal();
+  int n_expanding = 0;
+  std::vector<double> sorted(rois.deviation.data(), rois.deviation.data() + rois.deviation.size());
+  std::sort(sorted.begin(), sorted.end());
+  fmt::print("sigma {:.4g} epsilon {:.4g} seeds {} of {}; deviation quantiles 10% {:.3g} 50% {:.3g} 80% {:.3g} 95% {:.3g}\n",
+             rois.sigma, rois.epsilon, rois.n_seeds, source.n_vertices(), sorted[sorted.size() / 10],
+             sorted[sorted.size() / 2], sorted[sorted.size() * 8 / 10], sorted[sorted.size() * 95 / 100]);
+  (void)n_expanding;
+  fmt::print("{} candidates\n", rois.candidates.size());
+  for (size_t c = 0; c < std::min<size_t>(10, rois.candidates.size()); ++c) {
+    const auto& candidate = rois.candidates[c];
+    const auto fit = fit_rigid_motion(source.V, target.V, candidate.vertices);
+    const double rms_all = fit.valid ? rms_distance(apply_rigid_motion(fit.motion, source.V), target.V) : 0.0;
+    const auto box = geometry::bounding_box(source.V);
+    Vec3 centre = Vec3::Zero();
+    for (int v : candidate.vertices) centre += source.vertex(v);
+    centre = (centre / static_cast<double>(candidate.vertices.size()) - box.min).cwiseQuotient(box.extent());
+    fmt::print("  #{}: {} vertices, area fraction {:.3f}, fit RMS on it {:.3f}% of diag, on all {:.3f}%, centre "
+               "in box ({:.2f} {:.2f} {:.2f})\n",
+               c, candidate.vertices.size(), candidate.area / rois.total_area, 100 * fit.rms / diagonal,
+               100 * rms_all / diagonal, centre.x(), centre.y(), centre.z());
+  }
+  return 0;
+}
+
+/// 1-to-4 midpoint subdivision; the same connectivity for every pose of one mesh.
+TriMesh subdivide(const TriMesh& mesh) {
+  std::map<std::pair<int, int>, int> midpoint;
+  std::vector<Vec3> points;
+  for (int v = 0; v < mesh.n_vertices(); ++v) points.push_back(mesh.vertex(v));
+  auto mid = [&](int a, int b) {
+    const auto key = std::minmax(a, b);
+    auto [it, inserted] = midpoint.emplace(key, static_cast<int>(points.size()));
+    if (inserted) points.push_back(0.5 * (mesh.vertex(a) + mesh.vertex(b)));
+    return it->second;
+  };
+  TriMesh out;
+  out.F.resize(4 * mesh.n_faces(), 3);
+  for (int f = 0; f < mesh.n_faces(); ++f) {
+    const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
+    const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+    out.F.row(4 * f) << a, ab, ca;
+    out.F.row(4 * f + 1) << ab, b, bc;
+    out.F.row(4 * f + 2) << ca, bc, c;
+    out.F.row(4 * f + 3) << ab, bc, ca;
+  }
+  out.V.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  return out;
+}
+
+int run_speed(const fs::path& a, const fs::path& b, int levels) {
+  TriMesh source = io::read_mesh(a), target = io::read_mesh(b);
+  for (int i = 0; i < levels; ++i) {
+    source = subdivide(source);
+    target = subdivide(target);
+  }
+  fmt::print("{} vs {}, {} subdivision(s): {} vertices, {} faces\n", a.filename().string(), b.filename().string(),
+             levels, source.n_vertices(), source.n_faces());
+  for (auto [name, choice] : {std::pair{"thesis", RoiChoice::LargestArea}, std::pair{"consensus", RoiChoice::Consensus}}) {
+    PoseRegistrationResult result;
+    const double seconds = median_seconds(7, [&] { result = register_poses(source, target, with_choice(choice)); });
+    std::string stages;
+    for (const auto& [stage, s] : result.stats.times) stages += fmt::format(" {} {:.1f} ms", stage, 1e3 * s);
+    fmt::print("  {:<10} median {:.1f} ms  (last run:{})  ROI {} vertices, area fraction {:.3f}\n", name, 1e3 * seconds,
+               stages, result.stats.n_roi_vertices, result.stats.roi_area_fraction);
+  }
+  IcpResult icp;
+  const double seconds = median_seconds(1, [&] { icp = icp_point_to_point(source.V, target.V); });
+  fmt::print("  {:<10} {:.1f} ms, {} iterations\n", "icp", 1e3 * seconds, icp.iterations);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  set_log_level(spdlog::level::warn);
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    if (!args.empty() && args[0] == "synthetic") return run_synthetic();
+    if (args.size() >= 2 && args[0] == "sequence") return run_sequence(args[1], args.size() > 2 ? args[2] : "");
+    if (args.size() >= 3 && args[0] == "candidates") return run_candidates(args[1], args[2]);
+    if (args.size() >= 3 && args[0] == "speed") return run_speed(args[1], args[2], args.size() > 3 ? std::stoi(args[3]) : 2);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "bench_registration: {}\n", e.what());
+    return 1;
+  }
+  fmt::print(stderr, "usage: polyskel_bench_registration synthetic | sequence DIR [REF] | speed A B [LEVELS]\n");
+  return 1;
+}
