@@ -1,7 +1,118 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Placeholder: the 'skeleton' subcommand is not registered until its module lands.
+// polyskel skeleton INPUT -o OUT.(skel|cg|obj) [--method naive] [--resolution N] [--grid G] [--json]:
+// the perception-based curve-skeleton of a mesh or a point cloud (thesis ch. 5).
+
+#include <fmt/format.h>
+
+#include <filesystem>
+
 #include "command.h"
+#include "polyskel/core/error.h"
+#include "polyskel/skeleton/perceptual_skeleton.h"
+#include "polyskel/skeleton/skeleton_io.h"
 
 namespace polyskel::cli {
-void register_skeleton(CLI::App& /*app*/, const GlobalOptions& /*global*/) {}
+
+namespace {
+
+struct SkeletonCommandOptions {
+  std::string input;
+  std::string output;
+  std::string method = "naive";
+  bool json = false;
+  skeleton::NaiveSkeletonOptions naive;
+};
+
+nlohmann::json to_json(const SkeletonCommandOptions& o, const skeleton::SkeletonResult& r, std::size_t n_input) {
+  const auto& g = r.graph_stats;
+  nlohmann::json times = nlohmann::json::object();
+  double total = 0.0;
+  for (const auto& [stage, s] : r.times) {
+    times[stage] = s;
+    total += s;
+  }
+  const auto& n = r.naive;
+  return {{"input", o.input},
+          {"output", o.output},
+          {"method", o.method},
+          {"input_elements", n_input},
+          {"resolution", o.naive.resolution},
+          {"grid", o.naive.grid},
+          {"nodes", g.nodes},
+          {"edges", g.edges},
+          {"leaves", g.leaves},
+          {"joints", g.joints},
+          {"loops", g.loops},
+          {"components", g.components},
+          {"length", g.length},
+          {"naive",
+           {{"parts", n.parts},
+            {"views", n.views},
+            {"silhouettes", n.silhouettes},
+            {"votes", n.votes},
+            {"voted_voxels", n.voted_voxels},
+            {"hull_voxels", n.hull_voxels},
+            {"tree_nodes", n.tree_nodes},
+            {"pruned_branches", n.pruned_branches},
+            {"collapsed_branches", n.collapsed_branches},
+            {"loops_closed", n.loops_closed}}},
+          {"times", times},
+          {"total_seconds", total}};
+}
+
+std::string to_text(const SkeletonCommandOptions& o, const skeleton::SkeletonResult& r) {
+  const auto& g = r.graph_stats;
+  std::string text = fmt::format("{} -> {} ({} method)\n", o.input, o.output, o.method);
+  text += fmt::format("  nodes {}  edges {}  leaves {}  joints {}  loops {}  components {}\n", g.nodes, g.edges,
+                      g.leaves, g.joints, g.loops, g.components);
+  double total = 0.0;
+  std::string stages;
+  for (const auto& [stage, s] : r.times) {
+    stages += fmt::format("  {} {:.3f}s", stage, s);
+    total += s;
+  }
+  text += fmt::format(" {}\n  total {:.3f}s\n", stages, total);
+  return text;
+}
+
+}  // namespace
+
+void register_skeleton(CLI::App& app, const GlobalOptions& /*global*/) {
+  auto* command = app.add_subcommand(
+      "skeleton", "perception-based curve-skeleton of a mesh or point cloud (thesis ch. 5)");
+  auto o = std::make_shared<SkeletonCommandOptions>();
+  command->add_option("INPUT", o->input, "mesh (.obj .off .ply .stl) or point cloud (.xyz, .ply without faces)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command->add_option("-o,--output", o->output, "output skeleton; format by extension: .skel .cg .obj")->required();
+  command->add_option("--method", o->method, "naive (thesis §5.1)")->check(CLI::IsMember({"naive"}))
+      ->capture_default_str();
+  command->add_option("--resolution", o->naive.resolution, "silhouette size in pixels (§5.1.5)")
+      ->check(CLI::Range(32, 8192))
+      ->capture_default_str();
+  command->add_option("--grid", o->naive.grid, "voxels on the longest side of the voting grid (Eq. 5.4)")
+      ->check(CLI::Range(8, 1024))
+      ->capture_default_str();
+  command->add_option("--smoothing", o->naive.smoothing.iterations, "Laplacian smoothing sweeps (§5.1.4)")
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
+  command->add_flag("!--no-loops", o->naive.recover_loops, "skip loop recovery (§5.1.4): output a forest");
+  command->add_flag("--json", o->json, "machine-readable report on stdout");
+  set_command_body(command, [o] {
+    skeleton::SkeletonOptions options;
+    options.method = skeleton::parse_skeleton_method(o->method);
+    options.naive = o->naive;
+    options.validate();
+    skeleton::skeleton_format_from_path(o->output);  // reject a bad extension before working
+    const TriMesh shape = read_input_mesh(o->input, /*allow_points=*/true);
+    const skeleton::SkeletonResult result = skeleton::compute_skeleton(shape, options, progress_callback());
+    const std::filesystem::path out(o->output);
+    if (out.has_parent_path()) ensure_output_folder(out.parent_path());
+    skeleton::write_skeleton(out, result.graph);
+    const std::size_t n_input = static_cast<std::size_t>(shape.n_faces() > 0 ? shape.n_faces() : shape.n_vertices());
+    print_report(o->json, to_json(*o, result, n_input), to_text(*o, result));
+    return 0;
+  });
+}
+
 }  // namespace polyskel::cli

@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file
+/// The naive perception-based curve-skeleton: medial axes of silhouettes back-projected by
+/// scanline matching into a voting grid, cleaned with the visual hull, spanned by an ordered
+/// region-growing tree and reduced by topological operations on zones of influence.
+///
+/// References: thesis ch. 4 and §5.1 (§5.1.1-§5.1.5); M. Livesu, F. Guggeri, R. Scateni,
+/// "Reconstructing the curve-skeletons of 3D shapes using the visual hull", IEEE TVCG 18(11),
+/// 2012 [LGS12]; ORG after Y. Yim, C. Chen, S. Sheu, "Ordered region growing", 2000 [YCS00];
+/// zones of influence after [SSdBA10].
+///
+/// Pipeline (each step names its source):
+///  1. PCA pre-alignment (§5.1.2): first camera along the least principal axis, image up along
+///     the greatest (area-weighted moments for meshes, so tessellation does not matter).
+///  2. Cameras (§5.1.1): the 21 directions of a once-subdivided icosahedron's upper hemisphere
+///     (42 vertices = 21 antipodal pairs; silhouettes of d and -d coincide). Each is paired with
+///     a perpendicular camera along the least principal component of its silhouette, and the
+///     pair shares the silhouette's major axis as the image y axis, so both images are
+///     rectified (Eq. 5.1): camera 1 sees (x', y'), camera 2 sees (-z', y').
+///  3. DT-based medial axis of every silhouette (§5.1.1, [SdB94]; see image_tools.h).
+///  4. Scanline matching (Eq. 5.2-5.3): every medial pixel of row y in image 1 with every one
+///     of row y in image 2 gives the point (p, y, k); it votes its voxel (Eq. 5.4) and lowers
+///     the voxel radius to min(DT_front, DT_side) (Eq. 5.5).
+///  5. Visual-hull cleaning (§5.1.3): a voxel whose centre projects outside any silhouette gets
+///     no vote.
+///  6. ORG maximum spanning tree (§5.1.3): grown from the most voted voxel, always expanding
+///     the most voted boundary voxel. "Most voted" counts the distinct stereo pairs that voted
+///     a voxel first, then the votes: one pair's many-to-many matches along a scanline
+///     parallel to a branch can give a voxel hundreds of votes that no other view confirms.
+///  7. Topology recovery (§5.1.4), in the thesis' order: perceptual core extraction (prune a
+///     terminal branch when its leaf's zone of influence meets its joint's), branch collapsing
+///     (merge adjacent joints whose zones meet; barycentre, minimum radius), loop recovery
+///     (close a loop where the tree was cut, when the path between the two sides has a point
+///     whose zone meets neither side's zone).
+///  8. Laplacian smoothing keeping leaves and joints (§5.1.4).
+///
+/// Deviations (all documented in docs/skeleton.md):
+///  - The ORG tree spans every voxel of the visual hull, voted or not, with votes as priority;
+///    unvoted leaves are then pruned. Unvoted voxels thus only ever connect voted regions,
+///    which is the intent of §5.1.3 ("low-valued ones should only be considered for connecting
+///    different high-valued regions") and keeps one tree per visual-hull component even where
+///    the medial axes leave a gap. Unvoted connectors take the radius of the nearest voted node.
+///  - Loop candidates are the pairs of visual-hull voxels that are grid neighbours but not tree
+///    neighbours (where the maximum spanning tree cut a cycle), mapped to the skeleton nodes
+///    they were pruned or collapsed into. The ZI test is §5.1.4's; among the cuts that pass it,
+///    the longest cycles are closed first, and no more than the visual hull's number of tunnels
+///    (first Betti number of the voxelised hull, from its Euler characteristic).
+///  - Visual-hull membership tolerates half a voxel diagonal (silhouettes dilated by that), so
+///    features thinner than a voxel stay connected in the grid.
+///  - Node positions are the mean of the points that voted their voxel (sub-voxel accuracy).
+///  - A mesh made of several connected parts (after welding coincident vertices) is skeletonized
+///    part by part, with the whole model's pixel and voxel sizes, so each part gets its own
+///    connected skeleton even where parts overlap in every view (interlocked rings); parts
+///    nested inside another part are rendered with it; a triangle soup (many tiny parts) is
+///    processed as one shape.
+
+#include <cstdint>
+#include <vector>
+
+#include "polyskel/core/progress.h"
+#include "polyskel/core/timer.h"
+#include "polyskel/core/types.h"
+#include "polyskel/render/point_splatting.h"
+#include "polyskel/skeleton/image_tools.h"
+#include "polyskel/skeleton/skeleton_graph.h"
+
+namespace polyskel::skeleton {
+
+struct NaiveSkeletonOptions {
+  int resolution = 512;  ///< silhouettes are resolution x resolution pixels (§5.1.5: 512)
+  int grid = 128;        ///< voxels on the longest side of the aligned bounding box (§5.1.5: 128)
+  int hemisphere_subdivisions = 1;  ///< icosahedron subdivisions: 1 gives the thesis' 21 views
+  double margin = 0.05;             ///< empty image border, fraction of the image side
+  int pca_resolution = 128;         ///< provisional silhouette used for the pair's 2D PCA (§5.1.1)
+  MedialAxisOptions medial_axis;    ///< 2D medial axis (§5.1.1, [SdB94])
+  render::PointSilhouetteOptions point_silhouette;  ///< point clouds (§5.1.5)
+  /// Zones of influence are balls of radius zone_scale * r (§5.1.4 uses the maximal ball: 1).
+  double zone_scale = 1.0;
+  /// A voxel voted by fewer stereo pairs is not consistent across views (§5.1: spurious matches
+  /// "will be inconsistent along the views"): it may connect branches but never end one.
+  int min_views = 2;
+  bool recover_loops = true;     ///< loop recovery of §5.1.4 (off: a forest)
+  SmoothingOptions smoothing;    ///< final Laplacian smoothing (§5.1.4)
+  bool split_parts = true;       ///< skeletonize each connected part on its own (see above)
+  void validate() const;         ///< @throws InvalidInputError naming the field
+};
+
+struct NaiveSkeletonStats {
+  int parts = 0;             ///< parts skeletonized
+  int views = 0;             ///< camera pairs per part
+  int silhouettes = 0;       ///< silhouettes rendered in total (provisional ones excluded)
+  std::int64_t votes = 0;    ///< back-projected points (Eq. 5.3)
+  int voted_voxels = 0;      ///< voxels with votes after visual-hull cleaning
+  int hull_voxels = 0;       ///< voxels inside the visual hull
+  int tree_nodes = 0;        ///< ORG tree nodes left after pruning unvoted leaves
+  int pruned_branches = 0;   ///< perceptual core extraction
+  int collapsed_branches = 0;///< branch collapsing
+  int loops_closed = 0;      ///< loop recovery
+};
+
+struct NaiveSkeletonResult {
+  SkeletonGraph graph;  ///< in the input's coordinates, radii in the same unit
+  NaiveSkeletonStats stats;
+  StageTimes times;     ///< seconds per stage, summed over parts
+};
+
+/// Computes the naive perceptual curve-skeleton of a triangle mesh (any: open, non-manifold,
+/// soups) or, when shape.F is empty, of a point cloud.
+/// @throws InvalidInputError for non-finite or out-of-range input, fewer than 4 points, an
+/// empty visual hull (a flat shape), or bad options.
+NaiveSkeletonResult compute_naive_skeleton(const TriMesh& shape, const NaiveSkeletonOptions& options = {},
+                                           const ProgressCallback& progress = {});
+
+/// The camera directions of §5.1.1: the upper hemisphere of an icosahedron subdivided
+/// `subdivisions` times (one of each antipodal pair), (0, 0, 1) first. 0 -> 6, 1 -> 21, 2 -> 81.
+std::vector<Vec3> hemisphere_directions(int subdivisions);
+
+}  // namespace polyskel::skeleton

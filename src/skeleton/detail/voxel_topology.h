@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+// Private to the skeleton module: the voting grid of the naive method and the graph steps that
+// turn it into a skeleton (thesis §5.1.3 ORG spanning tree, §5.1.4 topology recovery).
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "polyskel/core/timer.h"
+#include "polyskel/core/types.h"
+#include "polyskel/skeleton/skeleton_graph.h"
+
+namespace polyskel::skeleton::detail {
+
+/// Regular voxel grid (Eq. 5.4) with per-voxel votes, radius (Eq. 5.5), the sum of the voting
+/// points (for sub-voxel node positions) and visual-hull membership.
+struct VoxelGrid {
+  int nx = 0, ny = 0, nz = 0;
+  Vec3 origin = Vec3::Zero();  ///< corner of voxel (0, 0, 0)
+  double h = 1.0;              ///< voxel side
+  std::vector<std::uint32_t> votes;
+  std::vector<std::uint16_t> views;  ///< distinct stereo pairs that voted the voxel
+  std::vector<std::int32_t> last_view;
+  std::vector<float> radius;   ///< +inf until voted
+  std::vector<double> sum;     ///< 3 per voxel
+  std::vector<std::uint8_t> hull;
+
+  void allocate(int x, int y, int z) {
+    nx = x;
+    ny = y;
+    nz = z;
+    const std::size_t n = size();
+    votes.assign(n, 0);
+    views.assign(n, 0);
+    last_view.assign(n, -1);
+    radius.assign(n, std::numeric_limits<float>::infinity());
+    sum.assign(3 * n, 0.0);
+    hull.assign(n, 0);
+  }
+  [[nodiscard]] std::size_t size() const {
+    return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
+  }
+  [[nodiscard]] std::int64_t index(int x, int y, int z) const {
+    return (static_cast<std::int64_t>(z) * ny + y) * nx + x;
+  }
+  [[nodiscard]] Vec3 center(std::int64_t i) const {
+    const std::int64_t x = i % nx, y = (i / nx) % ny, z = i / (static_cast<std::int64_t>(nx) * ny);
+    return origin + h * Vec3(static_cast<double>(x) + 0.5, static_cast<double>(y) + 0.5, static_cast<double>(z) + 0.5);
+  }
+  /// Voxel containing p, or -1 outside the grid.
+  [[nodiscard]] std::int64_t locate(const Vec3& p) const {
+    const Vec3 q = (p - origin) / h;
+    const double fx = std::floor(q.x()), fy = std::floor(q.y()), fz = std::floor(q.z());
+    if (fx < 0 || fy < 0 || fz < 0 || fx >= nx || fy >= ny || fz >= nz) return -1;
+    return index(static_cast<int>(fx), static_cast<int>(fy), static_cast<int>(fz));
+  }
+};
+
+struct TopologyCounts {
+  int tree_nodes = 0;
+  int pruned_branches = 0;
+  int collapsed_branches = 0;
+  int loops_closed = 0;
+};
+
+struct TopologyParams {
+  double zone_scale = 1.0;
+  int min_views = 2;
+  bool loops = true;
+};
+
+/// ORG spanning forest of the hull voxels, weak-leaf pruning, perceptual core extraction,
+/// branch collapsing and loop recovery. Appends "spanning_tree" and "topology" to `times`.
+/// Returns the skeleton in grid coordinates (no smoothing).
+SkeletonGraph voxel_skeleton(const VoxelGrid& grid, const TopologyParams& params, TopologyCounts& counts,
+                             StageTimes& times);
+
+/// First Betti number (independent tunnels) of the union of the hull voxels as closed cubes:
+/// b1 = b0 + b2 - chi, chi from the cubical complex, b0 its 26-components, b2 the cavities.
+int hull_first_betti(const VoxelGrid& grid);
+
+}  // namespace polyskel::skeleton::detail

@@ -1,0 +1,397 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/skeleton/naive_skeleton.h"
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "detail/shape_parts.h"
+#include "detail/voxel_topology.h"
+#include "polyskel/core/error.h"
+#include "polyskel/core/log.h"
+#include "polyskel/render/camera.h"
+#include "polyskel/render/point_splatting.h"
+#include "polyskel/render/rasterizer.h"
+
+namespace polyskel::skeleton {
+
+using render::MaskImage;
+using render::OrthoCamera;
+
+void NaiveSkeletonOptions::validate() const {
+  const auto fail = [](const std::string& what) { throw InvalidInputError("naive skeleton: " + what); };
+  if (resolution < 32 || resolution > 8192) fail(fmt::format("resolution must be in [32, 8192] (got {})", resolution));
+  if (grid < 8 || grid > 1024) fail(fmt::format("grid must be in [8, 1024] (got {})", grid));
+  if (hemisphere_subdivisions < 0 || hemisphere_subdivisions > 4)
+    fail(fmt::format("hemisphere_subdivisions must be in [0, 4] (got {})", hemisphere_subdivisions));
+  if (!(margin >= 0.0 && margin <= 0.4)) fail(fmt::format("margin must be in [0, 0.4] (got {})", margin));
+  if (pca_resolution < 16 || pca_resolution > 8192)
+    fail(fmt::format("pca_resolution must be in [16, 8192] (got {})", pca_resolution));
+  if (min_views < 1 || min_views > 1000) fail(fmt::format("min_views must be in [1, 1000] (got {})", min_views));
+  if (!(zone_scale > 0.0 && zone_scale <= 10.0)) fail(fmt::format("zone_scale must be in (0, 10] (got {})", zone_scale));
+  medial_axis.validate();
+  point_silhouette.validate();
+  smoothing.validate();
+}
+
+std::vector<Vec3> hemisphere_directions(int subdivisions) {
+  if (subdivisions < 0 || subdivisions > 6)
+    throw InvalidInputError(fmt::format("hemisphere: subdivisions must be in [0, 6] (got {})", subdivisions));
+  // Icosahedron with a vertex on +Z: poles and two rings of five at z = +-1/sqrt(5).
+  std::vector<Vec3> V{Vec3(0, 0, 1), Vec3(0, 0, -1)};
+  const double z = 1.0 / std::sqrt(5.0), rho = 2.0 / std::sqrt(5.0);
+  for (int k = 0; k < 5; ++k) V.emplace_back(rho * std::cos(2 * M_PI * k / 5), rho * std::sin(2 * M_PI * k / 5), z);
+  for (int k = 0; k < 5; ++k)
+    V.emplace_back(rho * std::cos(2 * M_PI * k / 5 + M_PI / 5), rho * std::sin(2 * M_PI * k / 5 + M_PI / 5), -z);
+  std::vector<std::array<int, 3>> F;
+  for (int k = 0; k < 5; ++k) {
+    const int u0 = 2 + k, u1 = 2 + (k + 1) % 5, l0 = 7 + k, l1 = 7 + (k + 1) % 5;
+    F.push_back({0, u0, u1});
+    F.push_back({u0, l0, u1});
+    F.push_back({u1, l0, l1});
+    F.push_back({1, l1, l0});
+  }
+  for (int s = 0; s < subdivisions; ++s) {
+    std::map<std::pair<int, int>, int> mid;
+    const auto midpoint = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      const auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      V.push_back((V[static_cast<std::size_t>(a)] + V[static_cast<std::size_t>(b)]).normalized());
+      return mid[key] = static_cast<int>(V.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> next;
+    for (const auto& [a, b, c] : F) {
+      const int ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
+      next.push_back({a, ab, ca});
+      next.push_back({ab, b, bc});
+      next.push_back({ca, bc, c});
+      next.push_back({ab, bc, ca});
+    }
+    F = std::move(next);
+  }
+  constexpr double kEps = 1e-9;
+  std::vector<Vec3> out;
+  for (const Vec3& v : V) {
+    const bool upper = v.z() > kEps || (std::abs(v.z()) <= kEps && (v.y() > kEps || (std::abs(v.y()) <= kEps && v.x() > 0)));
+    if (upper) out.push_back(v);
+  }
+  std::sort(out.begin(), out.end(), [](const Vec3& a, const Vec3& b) {
+    if (std::abs(a.z() - b.z()) > kEps) return a.z() > b.z();
+    return std::atan2(a.y(), a.x()) < std::atan2(b.y(), b.x());
+  });
+  return out;
+}
+
+namespace {
+
+/// Global scales: one pixel and voxel size for every part (so results do not depend on the split).
+struct Scales {
+  double pixel_size = 1.0;
+  double voxel_size = 1.0;
+};
+
+Scales model_scales(const TriMesh& shape, const NaiveSkeletonOptions& o) {
+  const detail::Frame frame = detail::pca_frame(shape);
+  Eigen::MatrixX3d local = (shape.V.rowwise() - frame.origin.transpose()) * frame.axes;
+  const Eigen::RowVector3d lo = local.colwise().minCoeff(), hi = local.colwise().maxCoeff();
+  const double longest = (hi - lo).maxCoeff();
+  const double bounding_radius = local.rowwise().norm().maxCoeff();
+  if (!(longest > 0.0)) throw InvalidInputError("naive skeleton: all points coincide");
+  Scales s;
+  s.voxel_size = longest / o.grid;  // Eq. 5.4: `grid` voxels on the longest side
+  s.pixel_size = 2.0 * bounding_radius / (o.resolution * (1.0 - 2.0 * o.margin));
+  return s;
+}
+
+/// Medial pixels of one silhouette, by row: (column, thickness in pixels).
+struct MedialPixels {
+  std::vector<int> row_start;  // height + 1
+  std::vector<int> column;
+  std::vector<float> thickness;
+};
+
+struct StereoPair {
+  OrthoCamera camera[2];
+  MaskImage silhouette[2];
+  MedialPixels medial[2];
+};
+
+struct Vote {
+  Vec3 p;
+  double r;
+};
+
+class PartSkeletonizer {
+ public:
+  PartSkeletonizer(const TriMesh& part, const Scales& scales, const NaiveSkeletonOptions& o,
+                   NaiveSkeletonStats& stats, StageTimes& times)
+      : o_(o), scales_(scales), stats_(stats), times_(times) {
+    Timer t;
+    frame_ = detail::pca_frame(part);
+    local_.V = (part.V.rowwise() - frame_.origin.transpose()) * frame_.axes;
+    local_.F = part.F;
+    points_ = part.n_faces() == 0;
+    if (points_) spacing_ = o.point_silhouette.spacing ? *o.point_silhouette.spacing
+                                                       : render::estimate_point_spacing(local_.V);
+    const double radius = local_.V.rowwise().norm().maxCoeff();
+    const double side = 2.0 * radius / (scales.pixel_size * (1.0 - 2.0 * o.margin));
+    image_size_ = std::clamp(static_cast<int>(std::ceil(side)), 16, o.resolution);
+    add_time("alignment", t.seconds());
+  }
+
+  SkeletonGraph run(const ProgressCallback& progress) {
+    const std::vector<Vec3> directions = hemisphere_directions(o_.hemisphere_subdivisions);
+    stats_.views = static_cast<int>(directions.size());
+    Timer t;
+    std::vector<StereoPair> pairs(directions.size());
+    tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t k) { pairs[k] = stereo_pair(directions[k]); });
+    stats_.silhouettes += 2 * static_cast<int>(pairs.size());
+    add_time("silhouettes", t.seconds());
+    report_progress(progress, "skeleton", 0.3);
+    t.reset();
+    tbb::parallel_for(std::size_t{0}, 2 * pairs.size(), [&](std::size_t k) {
+      StereoPair& p = pairs[k / 2];
+      p.medial[k % 2] = medial_pixels(p.silhouette[k % 2]);
+    });
+    add_time("medial_axes", t.seconds());
+    report_progress(progress, "skeleton", 0.5);
+    t.reset();
+    std::vector<std::vector<Vote>> votes(pairs.size());
+    tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t k) { votes[k] = match_scanlines(pairs[k]); });
+    detail::VoxelGrid grid = make_grid();
+    accumulate(votes, grid);
+    add_time("voting", t.seconds());
+    t.reset();
+    carve_visual_hull(pairs, grid);
+    add_time("visual_hull", t.seconds());
+    report_progress(progress, "skeleton", 0.7);
+    detail::TopologyCounts counts;
+    StageTimes topo_times;
+    detail::TopologyParams params;
+    params.zone_scale = o_.zone_scale;
+    params.min_views = o_.min_views;
+    params.loops = o_.recover_loops;
+    SkeletonGraph g = detail::voxel_skeleton(grid, params, counts, topo_times);
+    for (const auto& [name, s] : topo_times) add_time(name, s);
+    stats_.tree_nodes += counts.tree_nodes;
+    stats_.pruned_branches += counts.pruned_branches;
+    stats_.collapsed_branches += counts.collapsed_branches;
+    stats_.loops_closed += counts.loops_closed;
+    t.reset();
+    g = laplacian_smoothing(g, o_.smoothing);
+    for (int i = 0; i < g.n_nodes(); ++i) g.nodes.row(i) = frame_.to_world(g.node(i)).transpose();
+    add_time("smoothing", t.seconds());
+    return g;
+  }
+
+ private:
+  void add_time(const std::string& stage, double seconds) {
+    for (auto& [name, s] : times_)
+      if (name == stage) {
+        s += seconds;
+        return;
+      }
+    times_.emplace_back(stage, seconds);
+  }
+
+  MaskImage silhouette(const OrthoCamera& camera) const {
+    if (!points_) return render::render_silhouette(local_, camera);
+    render::PointSilhouetteOptions po = o_.point_silhouette;
+    po.spacing = spacing_;
+    return render::render_point_silhouette(local_.V, camera, po);
+  }
+
+  // §5.1.1: the second camera looks along the least principal component of the first
+  // silhouette; the pair shares the major component as image y (the scanline direction).
+  StereoPair stereo_pair(const Vec3& d) const {
+    const Vec3 hint = std::abs(d.y()) < 0.999 ? Vec3(0, 1, 0) : Vec3(1, 0, 0);
+    const double coarse = scales_.pixel_size * image_size_ / std::min(o_.pca_resolution, image_size_);
+    const int n_coarse = std::min(o_.pca_resolution, image_size_);
+    const OrthoCamera probe = render::look_along(-d, hint, Vec3::Zero(), coarse, n_coarse, n_coarse);
+    Vec3 up = probe.up();
+    const MaskImage s = silhouette(probe);
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d second = Eigen::Matrix2d::Zero();
+    double n = 0.0;
+    for (int y = 0; y < s.height; ++y)
+      for (int x = 0; x < s.width; ++x)
+        if (s(x, y)) {
+          const Eigen::Vector2d q(x + 0.5, y + 0.5);
+          mean += q;
+          second += q * q.transpose();
+          n += 1.0;
+        }
+    if (n >= 3.0) {
+      mean /= n;
+      const Eigen::Matrix2d cov = second / n - mean * mean.transpose();
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+      if (eig.eigenvalues()(1) > (1.0 + 1e-6) * eig.eigenvalues()(0)) {
+        const Eigen::Vector2d major = eig.eigenvectors().col(1);
+        up = (major.x() * probe.right() - major.y() * probe.up()).normalized();  // rows grow downwards
+        if (up.dot(probe.up()) < 0) up = -up;
+      }
+    }
+    const Vec3 back = d.normalized();
+    const Vec3 right = up.cross(back).normalized();
+    up = back.cross(right).normalized();
+    StereoPair pair;
+    pair.camera[0] = render::from_frame(right, up, Vec3::Zero(), scales_.pixel_size, image_size_, image_size_);
+    pair.camera[1] = render::from_frame(-back, up, Vec3::Zero(), scales_.pixel_size, image_size_, image_size_);
+    for (int c = 0; c < 2; ++c) pair.silhouette[c] = silhouette(pair.camera[c]);
+    return pair;
+  }
+
+  MedialPixels medial_pixels(const MaskImage& sil) const {
+    const DistanceField field = distance_transform(sil);
+    const MaskImage axis = medial_axis(sil, field, o_.medial_axis);
+    MedialPixels m;
+    m.row_start.assign(static_cast<std::size_t>(sil.height) + 1, 0);
+    for (int y = 0; y < sil.height; ++y) {
+      for (int x = 0; x < sil.width; ++x)
+        if (axis(x, y)) {
+          m.column.push_back(x);
+          // Distances are to background pixel centres: the boundary is half a pixel nearer.
+          m.thickness.push_back(std::max(0.5f, field.distance(x, y) - 0.5f));
+        }
+      m.row_start[static_cast<std::size_t>(y) + 1] = static_cast<int>(m.column.size());
+    }
+    return m;
+  }
+
+  // Eq. 5.2-5.3: rays x = p, y = q (camera 1) and z = k, y = q (camera 2) meet at (p, q, k).
+  std::vector<Vote> match_scanlines(const StereoPair& pair) const {
+    std::vector<Vote> out;
+    const OrthoCamera& c1 = pair.camera[0];
+    const Vec3 X = c1.right(), Y = c1.up(), Z = c1.back();
+    const double ps = scales_.pixel_size, half = 0.5 * image_size_;
+    for (int row = 0; row < image_size_; ++row) {
+      const MedialPixels &a = pair.medial[0], &b = pair.medial[1];
+      const int a0 = a.row_start[static_cast<std::size_t>(row)], a1 = a.row_start[static_cast<std::size_t>(row) + 1];
+      const int b0 = b.row_start[static_cast<std::size_t>(row)], b1 = b.row_start[static_cast<std::size_t>(row) + 1];
+      const double y = (half - row - 0.5) * ps;
+      for (int i = a0; i < a1; ++i) {
+        const double x = (a.column[static_cast<std::size_t>(i)] + 0.5 - half) * ps;
+        for (int j = b0; j < b1; ++j) {
+          const double z = -(b.column[static_cast<std::size_t>(j)] + 0.5 - half) * ps;  // camera 2 sees -z'
+          const double r = std::min(a.thickness[static_cast<std::size_t>(i)], b.thickness[static_cast<std::size_t>(j)]) * ps;
+          out.push_back({x * X + y * Y + z * Z, r});
+        }
+      }
+    }
+    return out;
+  }
+
+  detail::VoxelGrid make_grid() const {
+    detail::VoxelGrid g;
+    const Vec3 lo = local_.V.colwise().minCoeff().transpose(), hi = local_.V.colwise().maxCoeff().transpose();
+    g.h = scales_.voxel_size;
+    g.origin = lo - Vec3::Constant(g.h);
+    const Eigen::Vector3i n = (((hi - lo) / g.h).array().ceil().cast<int>() + 2).max(3).matrix();
+    g.allocate(n.x(), n.y(), n.z());
+    return g;
+  }
+
+  // Eq. 5.4 (one vote per point) and Eq. 5.5 (radius = minimum thickness of the votes).
+  void accumulate(const std::vector<std::vector<Vote>>& votes, detail::VoxelGrid& g) const {
+    for (std::size_t k = 0; k < votes.size(); ++k)
+      for (const Vote& v : votes[k]) {
+        const std::int64_t i = g.locate(v.p);
+        if (i < 0) continue;
+        const auto u = static_cast<std::size_t>(i);
+        ++g.votes[u];
+        if (g.last_view[u] != static_cast<std::int32_t>(k)) {
+          g.last_view[u] = static_cast<std::int32_t>(k);
+          ++g.views[u];
+        }
+        g.radius[u] = std::min(g.radius[u], static_cast<float>(v.r));
+        for (int c = 0; c < 3; ++c) g.sum[3 * u + static_cast<std::size_t>(c)] += v.p(c);
+        ++stats_.votes;
+      }
+  }
+
+  // §5.1.3: a voxel whose centre projects outside a silhouette is outside the visual hull.
+  void carve_visual_hull(const std::vector<StereoPair>& pairs, detail::VoxelGrid& g) const {
+    const int tolerance = static_cast<int>(std::ceil(0.5 * std::sqrt(3.0) * g.h / scales_.pixel_size));
+    std::vector<const OrthoCamera*> cams;
+    std::vector<MaskImage> masks;
+    for (const auto& p : pairs)
+      for (int c = 0; c < 2; ++c) {
+        cams.push_back(&p.camera[c]);
+        masks.push_back(render::dilate_mask(p.silhouette[c], tolerance));
+      }
+    tbb::parallel_for(0, g.nz, [&](int z) {
+      for (int y = 0; y < g.ny; ++y)
+        for (int x = 0; x < g.nx; ++x) {
+          const std::int64_t i = g.index(x, y, z);
+          const Vec3 c = g.center(i);
+          bool inside = true;
+          for (std::size_t k = 0; k < cams.size() && inside; ++k) {
+            const Eigen::Vector2d uv = cams[k]->project(c);
+            inside = masks[k].at_or(static_cast<int>(std::floor(uv.x())), static_cast<int>(std::floor(uv.y())), 0) != 0;
+          }
+          g.hull[static_cast<std::size_t>(i)] = inside ? 1 : 0;
+          if (!inside) g.votes[static_cast<std::size_t>(i)] = g.views[static_cast<std::size_t>(i)] = 0;
+        }
+    });
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      stats_.hull_voxels += g.hull[i];
+      stats_.voted_voxels += g.votes[i] > 0 ? 1 : 0;
+    }
+  }
+
+  const NaiveSkeletonOptions& o_;
+  Scales scales_;
+  NaiveSkeletonStats& stats_;
+  StageTimes& times_;
+  detail::Frame frame_;
+  TriMesh local_;
+  bool points_ = false;
+  double spacing_ = 0.0;
+  int image_size_ = 0;
+};
+
+void check_shape(const TriMesh& shape) {
+  if (!shape.V.allFinite()) throw InvalidInputError("naive skeleton: non-finite vertex coordinates");
+  if (shape.n_faces() > 0) {
+    if (shape.F.minCoeff() < 0 || shape.F.maxCoeff() >= shape.n_vertices())
+      throw InvalidInputError("naive skeleton: face index out of range");
+  } else if (shape.n_vertices() < 4) {
+    throw InvalidInputError(fmt::format("naive skeleton: a point cloud needs at least 4 points (got {})",
+                                        shape.n_vertices()));
+  }
+  if (shape.n_vertices() == 0) throw InvalidInputError("naive skeleton: empty shape");
+}
+
+}  // namespace
+
+NaiveSkeletonResult compute_naive_skeleton(const TriMesh& shape, const NaiveSkeletonOptions& options,
+                                           const ProgressCallback& progress) {
+  options.validate();
+  check_shape(shape);
+  NaiveSkeletonResult result;
+  Timer t;
+  const Scales scales = model_scales(shape, options);
+  const std::vector<TriMesh> parts = options.split_parts ? detail::split_parts(shape) : std::vector<TriMesh>{shape};
+  result.times.emplace_back("parts", t.seconds());
+  std::vector<SkeletonGraph> graphs;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    PartSkeletonizer part(parts[i], scales, options, result.stats, result.times);
+    graphs.push_back(part.run(progress));
+    report_progress(progress, "skeleton", static_cast<double>(i + 1) / static_cast<double>(parts.size()));
+  }
+  result.stats.parts = static_cast<int>(parts.size());
+  result.graph = merged(graphs);
+  if (result.graph.n_nodes() == 0)
+    throw InvalidInputError("naive skeleton: the visual hull is empty (a flat or degenerate shape?)");
+  logger().debug("naive skeleton: {} parts, {} votes, {} voted voxels, {} hull voxels, {} tree nodes",
+                 result.stats.parts, result.stats.votes, result.stats.voted_voxels, result.stats.hull_voxels,
+                 result.stats.tree_nodes);
+  return result;
+}
+
+}  // namespace polyskel::skeleton

@@ -1,0 +1,209 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "detail/shape_parts.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+
+namespace polyskel::skeleton::detail {
+
+Frame pca_frame(const TriMesh& shape) {
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  Vec3 first = Vec3::Zero();
+  double mass = 0.0;
+  if (shape.n_faces() > 0) {
+    for (int f = 0; f < shape.n_faces(); ++f) {
+      const Vec3 a = shape.vertex(shape.F(f, 0)), b = shape.vertex(shape.F(f, 1)), c = shape.vertex(shape.F(f, 2));
+      const double area = 0.5 * (b - a).cross(c - a).norm();
+      const Vec3 s = a + b + c;
+      // Exact moments of a uniform triangle: int x dA = A s / 3, int x x^T dA = A / 12 (sum v v^T + s s^T).
+      first += area * s / 3.0;
+      second += area / 12.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+      mass += area;
+    }
+  }
+  if (!(mass > 0.0)) {  // point set, or a mesh of degenerate faces
+    first = shape.V.colwise().sum().transpose();
+    second = shape.V.transpose() * shape.V;
+    mass = static_cast<double>(shape.n_vertices());
+  }
+  const Vec3 mean = first / mass;
+  const Eigen::Matrix3d cov = second / mass - mean * mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);  // ascending eigenvalues
+  Frame frame;
+  Vec3 least = eig.eigenvectors().col(0), middle = eig.eigenvectors().col(1), greatest = eig.eigenvectors().col(2);
+  const auto fix_sign = [](Vec3& v) {
+    Eigen::Index i = 0;
+    v.cwiseAbs().maxCoeff(&i);
+    if (v(i) < 0) v = -v;
+  };
+  fix_sign(middle);
+  fix_sign(greatest);
+  least = middle.cross(greatest);  // right-handed (x, y, z) = (middle, greatest, least)
+  frame.axes.col(0) = middle;
+  frame.axes.col(1) = greatest;
+  frame.axes.col(2) = least;
+  frame.origin = mean;
+  // Re-centre on the bounding box in the frame (the cameras look at its centre).
+  const Eigen::MatrixX3d local = (shape.V.rowwise() - mean.transpose()) * frame.axes;
+  const Vec3 mid = 0.5 * (local.colwise().minCoeff() + local.colwise().maxCoeff()).transpose();
+  frame.origin = frame.to_world(mid);
+  return frame;
+}
+
+namespace {
+
+struct UnionFind {
+  std::vector<int> p;
+  explicit UnionFind(int n) : p(static_cast<std::size_t>(n)) { std::iota(p.begin(), p.end(), 0); }
+  int find(int x) {
+    while (p[static_cast<std::size_t>(x)] != x) x = p[static_cast<std::size_t>(x)] = p[static_cast<std::size_t>(p[static_cast<std::size_t>(x)])];
+    return x;
+  }
+  void unite(int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) p[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+  }
+};
+
+TriMesh submesh(const TriMesh& mesh, const std::vector<int>& faces) {
+  std::vector<int> map(static_cast<std::size_t>(mesh.n_vertices()), -1);
+  TriMesh out;
+  out.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  std::vector<int> verts;
+  for (std::size_t k = 0; k < faces.size(); ++k)
+    for (int c = 0; c < 3; ++c) {
+      const int v = mesh.F(faces[k], c);
+      if (map[static_cast<std::size_t>(v)] < 0) {
+        map[static_cast<std::size_t>(v)] = static_cast<int>(verts.size());
+        verts.push_back(v);
+      }
+      out.F(static_cast<Eigen::Index>(k), c) = map[static_cast<std::size_t>(v)];
+    }
+  out.V.resize(static_cast<Eigen::Index>(verts.size()), 3);
+  for (std::size_t i = 0; i < verts.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(verts[i]);
+  return out;
+}
+
+// Parity of the crossings of a fixed generic ray from p with the triangles of `faces`.
+bool inside_by_parity(const TriMesh& mesh, const std::vector<int>& faces, const Vec3& p) {
+  const Vec3 dir = Vec3(1.0, 0.0123456789, 0.0234567891).normalized();  // avoids axis-aligned edges
+  int crossings = 0;
+  for (const int f : faces) {
+    const Vec3 a = mesh.vertex(mesh.F(f, 0)), b = mesh.vertex(mesh.F(f, 1)), c = mesh.vertex(mesh.F(f, 2));
+    const Vec3 e1 = b - a, e2 = c - a, s = dir.cross(e2);
+    const double det = e1.dot(s);
+    if (std::abs(det) < 1e-300) continue;
+    const Vec3 t = p - a;
+    const double u = t.dot(s) / det;
+    if (u < 0.0 || u > 1.0) continue;
+    const Vec3 q = t.cross(e1);
+    const double v = dir.dot(q) / det;
+    if (v < 0.0 || u + v > 1.0) continue;
+    if (e2.dot(q) / det > 0.0) ++crossings;
+  }
+  return crossings % 2 == 1;
+}
+
+}  // namespace
+
+std::vector<TriMesh> split_parts(const TriMesh& mesh) {
+  if (mesh.n_faces() == 0) return {mesh};
+  // Weld exactly coincident vertices, then join vertices of each face.
+  std::map<std::array<double, 3>, int> first_of;
+  UnionFind uf(mesh.n_vertices());
+  for (int v = 0; v < mesh.n_vertices(); ++v) {
+    const auto [it, inserted] = first_of.try_emplace({mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)}, v);
+    if (!inserted) uf.unite(v, it->second);
+  }
+  for (int f = 0; f < mesh.n_faces(); ++f) {
+    uf.unite(mesh.F(f, 0), mesh.F(f, 1));
+    uf.unite(mesh.F(f, 0), mesh.F(f, 2));
+  }
+  std::map<int, std::vector<int>> by_root;
+  for (int f = 0; f < mesh.n_faces(); ++f) by_root[uf.find(mesh.F(f, 0))].push_back(f);
+  if (by_root.size() == 1) return {mesh};
+  struct Part {
+    std::vector<int> faces;
+    double area = 0.0;
+    BoundingBox box;
+  };
+  std::vector<Part> parts;
+  double total = 0.0;
+  for (auto& [root, faces] : by_root) {
+    Part p;
+    p.faces = std::move(faces);
+    p.box.min = Vec3::Constant(std::numeric_limits<double>::infinity());
+    p.box.max = -p.box.min;
+    for (const int f : p.faces) {
+      const Vec3 a = mesh.vertex(mesh.F(f, 0)), b = mesh.vertex(mesh.F(f, 1)), c = mesh.vertex(mesh.F(f, 2));
+      p.area += 0.5 * (b - a).cross(c - a).norm();
+      for (const Vec3& x : {a, b, c}) {
+        p.box.min = p.box.min.cwiseMin(x);
+        p.box.max = p.box.max.cwiseMax(x);
+      }
+    }
+    total += p.area;
+    parts.push_back(std::move(p));
+  }
+  constexpr double kSmallPart = 0.005;  // fraction of the area below which a part is a detail
+  constexpr double kSoup = 0.10;        // details holding more than this: a soup, keep whole
+  double small_area = 0.0;
+  std::vector<int> big, small;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (parts[i].area >= kSmallPart * total) big.push_back(static_cast<int>(i));
+    else {
+      small.push_back(static_cast<int>(i));
+      small_area += parts[i].area;
+    }
+  }
+  if (small_area > kSoup * total || big.empty()) return {mesh};
+  // Nested big parts join their enclosing part (they are hidden in every silhouette).
+  std::vector<int> owner(parts.size(), -1);
+  for (const int i : big) owner[static_cast<std::size_t>(i)] = i;
+  for (const int i : big) {
+    const Vec3 probe = mesh.vertex(mesh.F(parts[static_cast<std::size_t>(i)].faces[0], 0));
+    for (const int j : big) {
+      if (i == j || parts[static_cast<std::size_t>(j)].area <= parts[static_cast<std::size_t>(i)].area) continue;
+      const BoundingBox& b = parts[static_cast<std::size_t>(j)].box;
+      if ((probe.array() < b.min.array()).any() || (probe.array() > b.max.array()).any()) continue;
+      if (inside_by_parity(mesh, parts[static_cast<std::size_t>(j)].faces, probe)) {
+        owner[static_cast<std::size_t>(i)] = j;
+        break;
+      }
+    }
+  }
+  for (const int i : small) {
+    const BoundingBox& bi = parts[static_cast<std::size_t>(i)].box;
+    const Vec3 c = bi.center();
+    for (const int j : big) {
+      const BoundingBox& b = parts[static_cast<std::size_t>(j)].box;
+      if ((c.array() >= b.min.array()).all() && (c.array() <= b.max.array()).all()) {
+        owner[static_cast<std::size_t>(i)] = j;
+        break;
+      }
+    }
+  }
+  const auto root = [&](int i) {
+    for (int k = 0; k < 64 && owner[static_cast<std::size_t>(i)] >= 0 && owner[static_cast<std::size_t>(i)] != i; ++k)
+      i = owner[static_cast<std::size_t>(i)];
+    return i;
+  };
+  std::map<int, std::vector<int>> groups;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    if (owner[i] < 0) continue;  // a detail outside every part: too small to have a skeleton
+    auto& g = groups[root(static_cast<int>(i))];
+    g.insert(g.end(), parts[i].faces.begin(), parts[i].faces.end());
+  }
+  std::vector<TriMesh> out;
+  for (auto& [r, faces] : groups) {
+    std::sort(faces.begin(), faces.end());
+    out.push_back(submesh(mesh, faces));
+  }
+  return out;
+}
+
+}  // namespace polyskel::skeleton::detail

@@ -1,0 +1,524 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+// ORG spanning tree (thesis §5.1.3) and topology recovery (§5.1.4) of the naive method.
+
+#include "detail/voxel_topology.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <deque>
+#include <queue>
+#include <tuple>
+
+#include "polyskel/core/error.h"
+
+namespace polyskel::skeleton::detail {
+
+namespace {
+
+/// The tree / skeleton under construction. Removed nodes forward to the node that absorbed
+/// them, so a voxel can always be mapped to the skeleton node that represents it.
+class WorkGraph {
+ public:
+  std::vector<Vec3> pos;
+  std::vector<double> radius;
+  std::vector<std::uint32_t> votes;
+  std::vector<std::uint16_t> views;
+  std::vector<std::vector<int>> adj;
+  std::vector<std::uint8_t> alive;
+  std::vector<int> forward;  // -1: alive or absorbed by nothing
+  double tolerance = 0.0;    // positions live on a voxel grid: zones meet within one voxel
+
+  explicit WorkGraph(std::size_t n)
+      : pos(n), radius(n), votes(n), views(n), adj(n), alive(n, 1), forward(n, -1) {}
+
+  [[nodiscard]] int size() const { return static_cast<int>(pos.size()); }
+  [[nodiscard]] int degree(int v) const { return static_cast<int>(adj[static_cast<std::size_t>(v)].size()); }
+  [[nodiscard]] bool adjacent(int a, int b) const {
+    const auto& row = adj[static_cast<std::size_t>(a)];
+    return std::find(row.begin(), row.end(), b) != row.end();
+  }
+  void add_edge(int a, int b) {
+    adj[static_cast<std::size_t>(a)].push_back(b);
+    adj[static_cast<std::size_t>(b)].push_back(a);
+  }
+  void remove_edge(int a, int b) {
+    auto& ra = adj[static_cast<std::size_t>(a)];
+    ra.erase(std::find(ra.begin(), ra.end(), b));
+    auto& rb = adj[static_cast<std::size_t>(b)];
+    rb.erase(std::find(rb.begin(), rb.end(), a));
+  }
+  /// Removes v and its edges; v's voxels are now represented by `into` (may be -1).
+  void kill(int v, int into) {
+    while (!adj[static_cast<std::size_t>(v)].empty()) remove_edge(v, adj[static_cast<std::size_t>(v)].back());
+    alive[static_cast<std::size_t>(v)] = 0;
+    forward[static_cast<std::size_t>(v)] = into;
+  }
+  /// The alive node representing v (-1 when it was absorbed by nothing).
+  int find(int v) {
+    int r = v;
+    while (r >= 0 && !alive[static_cast<std::size_t>(r)]) r = forward[static_cast<std::size_t>(r)];
+    while (v >= 0 && !alive[static_cast<std::size_t>(v)]) {  // path compression
+      const int next = forward[static_cast<std::size_t>(v)];
+      forward[static_cast<std::size_t>(v)] = r;
+      v = next;
+    }
+    return r;
+  }
+  /// Walk from `start` through `first` while nodes have degree 2; returns the nodes after start.
+  std::vector<int> walk(int start, int first) const {
+    std::vector<int> path{first};
+    int prev = start, cur = first;
+    while (degree(cur) == 2) {
+      const auto& row = adj[static_cast<std::size_t>(cur)];
+      const int next = row[0] == prev ? row[1] : row[0];
+      if (next == start) break;  // a cycle back to the start
+      prev = cur;
+      cur = next;
+      path.push_back(cur);
+    }
+    return path;
+  }
+};
+
+// --- ORG spanning forest (§5.1.3) -------------------------------------------------------------
+
+struct Forest {
+  std::vector<std::int64_t> voxel;  // compact id -> voxel index
+  std::vector<int> compact;         // voxel index -> compact id (-1 outside the hull)
+  std::vector<int> parent;          // compact id -> parent (-1 for roots)
+};
+
+template <class F>
+void for_each_neighbour(const VoxelGrid& g, std::int64_t i, F&& f) {
+  const int x = static_cast<int>(i % g.nx), y = static_cast<int>((i / g.nx) % g.ny),
+            z = static_cast<int>(i / (static_cast<std::int64_t>(g.nx) * g.ny));
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const int a = x + dx, b = y + dy, c = z + dz;
+        if (a < 0 || b < 0 || c < 0 || a >= g.nx || b >= g.ny || c >= g.nz) continue;
+        f(g.index(a, b, c));
+      }
+}
+
+// Consistent voxels: voted by at least `min_views` stereo pairs and part of a 26-connected
+// cluster of such voxels that could stand out on its own (extent larger than its zone of
+// influence, 2 * scale * max radius). Isolated clusters of spurious matches inside a thick part
+// fail this and are treated as unvoted, so they never end a branch.
+std::vector<std::uint8_t> consistent_voxels(const VoxelGrid& g, int min_views, double scale) {
+  const std::size_t N = g.size();
+  std::vector<std::uint8_t> strong(N, 0);
+  for (std::size_t i = 0; i < N; ++i) strong[i] = g.hull[i] && g.views[i] >= min_views ? 1 : 0;
+  std::vector<std::uint8_t> seen(N, 0);
+  std::vector<std::int64_t> cluster, stack;
+  for (std::size_t s = 0; s < N; ++s) {
+    if (!strong[s] || seen[s]) continue;
+    cluster.clear();
+    stack.assign(1, static_cast<std::int64_t>(s));
+    seen[s] = 1;
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    double rmax = 0.0;
+    while (!stack.empty()) {
+      const std::int64_t i = stack.back();
+      stack.pop_back();
+      cluster.push_back(i);
+      const Vec3 c = g.center(i);
+      lo = lo.cwiseMin(c);
+      hi = hi.cwiseMax(c);
+      rmax = std::max(rmax, static_cast<double>(g.radius[static_cast<std::size_t>(i)]));
+      for_each_neighbour(g, i, [&](std::int64_t j) {
+        if (strong[static_cast<std::size_t>(j)] && !seen[static_cast<std::size_t>(j)]) {
+          seen[static_cast<std::size_t>(j)] = 1;
+          stack.push_back(j);
+        }
+      });
+    }
+    const double extent = (hi - lo).norm() + g.h;
+    if (extent <= 2.0 * scale * rmax)
+      for (const std::int64_t i : cluster) strong[static_cast<std::size_t>(i)] = 0;
+  }
+  return strong;
+}
+
+Forest org_forest(const VoxelGrid& g, const std::vector<std::uint8_t>& strong) {
+  Forest forest;
+  forest.compact.assign(g.size(), -1);
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (g.hull[i]) {
+      forest.compact[i] = static_cast<int>(forest.voxel.size());
+      forest.voxel.push_back(static_cast<std::int64_t>(i));
+    }
+  const int n = static_cast<int>(forest.voxel.size());
+  forest.parent.assign(static_cast<std::size_t>(n), -1);
+  std::vector<int> order(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
+  // Priority: distinct voting pairs first (consistency across views, §5.1), then votes.
+  const auto votes = [&](int c) {
+    const auto v = static_cast<std::size_t>(forest.voxel[static_cast<std::size_t>(c)]);
+    return strong[v] ? (static_cast<std::uint64_t>(g.views[v]) << 32) | g.votes[v] : std::uint64_t{0};
+  };
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return votes(a) > votes(b); });
+  // Max-heap on (priority, -id): the most voted boundary voxel first, ties to the lowest id.
+  using Key = std::pair<std::uint64_t, int>;
+  std::priority_queue<Key> heap;
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(n), 0);
+  for (const int seed : order) {
+    if (seen[static_cast<std::size_t>(seed)]) continue;
+    seen[static_cast<std::size_t>(seed)] = 1;
+    heap.emplace(votes(seed), -seed);
+    while (!heap.empty()) {
+      const int s = -heap.top().second;
+      heap.pop();
+      for_each_neighbour(g, forest.voxel[static_cast<std::size_t>(s)], [&](std::int64_t j) {
+        const int c = forest.compact[static_cast<std::size_t>(j)];
+        if (c < 0 || seen[static_cast<std::size_t>(c)]) return;
+        seen[static_cast<std::size_t>(c)] = 1;
+        forest.parent[static_cast<std::size_t>(c)] = s;
+        heap.emplace(votes(c), -c);
+      });
+    }
+  }
+  return forest;
+}
+
+WorkGraph tree_graph(const VoxelGrid& g, const Forest& forest, const std::vector<std::uint8_t>& strong) {
+  const std::size_t n = forest.voxel.size();
+  WorkGraph w(n);
+  for (std::size_t c = 0; c < n; ++c) {
+    const std::int64_t v = forest.voxel[c];
+    const std::uint32_t k = g.votes[static_cast<std::size_t>(v)];
+    w.votes[c] = k;
+    w.views[c] = strong[static_cast<std::size_t>(v)] ? g.views[static_cast<std::size_t>(v)] : 0;
+    w.radius[c] = k > 0 ? g.radius[static_cast<std::size_t>(v)] : 0.0;
+    w.pos[c] = k > 0 ? Vec3(g.sum[3 * static_cast<std::size_t>(v)], g.sum[3 * static_cast<std::size_t>(v) + 1],
+                            g.sum[3 * static_cast<std::size_t>(v) + 2]) / static_cast<double>(k)
+                     : g.center(v);
+    if (forest.parent[c] >= 0) w.add_edge(static_cast<int>(c), forest.parent[c]);
+  }
+  return w;
+}
+
+// Voxels voted by fewer than `min_views` stereo pairs are not consistent across views: they
+// may connect consistent regions but never end a branch. Peel such leaves (and isolated nodes).
+void prune_weak_leaves(WorkGraph& w, int min_views) {
+  const auto weak = [&](int v) { return w.views[static_cast<std::size_t>(v)] < min_views; };
+  std::deque<int> queue;
+  for (int v = 0; v < w.size(); ++v)
+    if (weak(v) && w.degree(v) <= 1) queue.push_back(v);
+  while (!queue.empty()) {
+    const int v = queue.front();
+    queue.pop_front();
+    if (!w.alive[static_cast<std::size_t>(v)] || w.degree(v) > 1) continue;
+    const int n = w.degree(v) == 1 ? w.adj[static_cast<std::size_t>(v)][0] : -1;
+    w.kill(v, n);
+    if (n >= 0 && weak(n) && w.degree(n) <= 1) queue.push_back(n);
+  }
+}
+
+// Unvoted connectors take the radius of the nearest voted node along the tree.
+void propagate_radii(WorkGraph& w) {
+  std::deque<int> queue;
+  std::vector<std::uint8_t> done(static_cast<std::size_t>(w.size()), 0);
+  for (int v = 0; v < w.size(); ++v)
+    if (w.alive[static_cast<std::size_t>(v)] && w.votes[static_cast<std::size_t>(v)] > 0) {
+      done[static_cast<std::size_t>(v)] = 1;
+      queue.push_back(v);
+    }
+  while (!queue.empty()) {
+    const int v = queue.front();
+    queue.pop_front();
+    for (const int n : w.adj[static_cast<std::size_t>(v)])
+      if (!done[static_cast<std::size_t>(n)]) {
+        done[static_cast<std::size_t>(n)] = 1;
+        w.radius[static_cast<std::size_t>(n)] = w.radius[static_cast<std::size_t>(v)];
+        queue.push_back(n);
+      }
+  }
+}
+
+bool zones_meet(const WorkGraph& w, int a, int b, double scale) {
+  const double d = (w.pos[static_cast<std::size_t>(a)] - w.pos[static_cast<std::size_t>(b)]).norm();
+  return d < scale * (w.radius[static_cast<std::size_t>(a)] + w.radius[static_cast<std::size_t>(b)]) + w.tolerance;
+}
+
+// --- Perceptual core extraction (§5.1.4) --------------------------------------------------------
+
+int perceptual_core(WorkGraph& w, double scale) {
+  int pruned = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::vector<std::pair<int, int>> leaves;  // (branch length, leaf)
+    for (int v = 0; v < w.size(); ++v)
+      if (w.alive[static_cast<std::size_t>(v)] && w.degree(v) == 1)
+        leaves.emplace_back(static_cast<int>(w.walk(v, w.adj[static_cast<std::size_t>(v)][0]).size()), v);
+    std::sort(leaves.begin(), leaves.end());  // shortest branches first
+    for (const auto& [len, leaf] : leaves) {
+      if (!w.alive[static_cast<std::size_t>(leaf)] || w.degree(leaf) != 1) continue;
+      const std::vector<int> path = w.walk(leaf, w.adj[static_cast<std::size_t>(leaf)][0]);
+      const int joint = path.back();
+      if (w.degree(joint) < 3) continue;  // the whole component is one branch: keep it
+      if (!zones_meet(w, leaf, joint, scale)) continue;  // the end point stands out: significant
+      w.kill(leaf, joint);
+      for (std::size_t k = 0; k + 1 < path.size(); ++k) w.kill(path[k], joint);
+      ++pruned;
+      changed = true;
+    }
+  }
+  return pruned;
+}
+
+// --- Branch collapsing (§5.1.4) -------------------------------------------------------------------
+
+int collapse_branches(WorkGraph& w, double scale) {
+  std::vector<Vec3> cluster_sum = w.pos;  // barycentre of the joints merged so far
+  std::vector<int> cluster_count(static_cast<std::size_t>(w.size()), 1);
+  int collapsed = 0;
+  while (true) {
+    std::tuple<std::size_t, int, int> best{std::numeric_limits<std::size_t>::max(), -1, -1};
+    std::vector<int> best_path;
+    for (int j = 0; j < w.size(); ++j) {
+      if (!w.alive[static_cast<std::size_t>(j)] || w.degree(j) < 3) continue;
+      for (const int first : w.adj[static_cast<std::size_t>(j)]) {
+        std::vector<int> path = w.walk(j, first);
+        const int k = path.back();
+        if (k <= j || w.degree(k) < 3 || !zones_meet(w, j, k, scale)) continue;
+        const std::tuple<std::size_t, int, int> key{path.size(), j, k};
+        if (key < best) {
+          best = key;
+          best_path = std::move(path);
+        }
+      }
+    }
+    const auto [len, j, k] = best;
+    if (j < 0) break;
+    (void)len;
+    std::vector<int> others;
+    const int before_k = best_path.size() >= 2 ? best_path[best_path.size() - 2] : j;
+    for (const int m : w.adj[static_cast<std::size_t>(k)])
+      if (m != before_k) others.push_back(m);
+    for (std::size_t p = 0; p + 1 < best_path.size(); ++p) w.kill(best_path[p], j);
+    w.kill(k, j);
+    for (const int m : others)
+      if (m != j && !w.adjacent(j, m)) w.add_edge(j, m);
+    cluster_sum[static_cast<std::size_t>(j)] += cluster_sum[static_cast<std::size_t>(k)];
+    cluster_count[static_cast<std::size_t>(j)] += cluster_count[static_cast<std::size_t>(k)];
+    w.pos[static_cast<std::size_t>(j)] =
+        cluster_sum[static_cast<std::size_t>(j)] / cluster_count[static_cast<std::size_t>(j)];
+    w.radius[static_cast<std::size_t>(j)] =
+        std::min(w.radius[static_cast<std::size_t>(j)], w.radius[static_cast<std::size_t>(k)]);
+    ++collapsed;
+  }
+  return collapsed;
+}
+
+// --- Loop recovery (§5.1.4) ---------------------------------------------------------------------
+
+// True when u and v are joined by a path whose every node has a zone meeting u's or v's zone,
+// i.e. no point of the path "has empty intersection with the zone of influence" of both.
+bool joined_locally(const WorkGraph& w, int u, int v, double scale) {
+  std::vector<int> stack{u};
+  std::vector<int> visited{u};
+  const auto near = [&](int q) { return zones_meet(w, q, u, scale) || zones_meet(w, q, v, scale); };
+  while (!stack.empty()) {
+    const int q = stack.back();
+    stack.pop_back();
+    for (const int n : w.adj[static_cast<std::size_t>(q)]) {
+      if (n == v) return true;
+      if (std::find(visited.begin(), visited.end(), n) != visited.end() || !near(n)) continue;
+      visited.push_back(n);
+      stack.push_back(n);
+    }
+  }
+  return false;
+}
+
+bool segment_in_hull(const VoxelGrid& g, const Vec3& a, const Vec3& b) {
+  const int steps = std::max(1, static_cast<int>(std::ceil(2.0 * (b - a).norm() / g.h)));
+  for (int s = 0; s <= steps; ++s) {
+    const std::int64_t i = g.locate(a + (b - a) * (static_cast<double>(s) / steps));
+    if (i < 0 || !g.hull[static_cast<std::size_t>(i)]) return false;
+  }
+  return true;
+}
+
+// Length of the shortest path from u to v (Euclidean edge lengths), +inf when disconnected.
+double path_length(const WorkGraph& w, int u, int v) {
+  std::vector<double> dist(static_cast<std::size_t>(w.size()), std::numeric_limits<double>::infinity());
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  dist[static_cast<std::size_t>(u)] = 0.0;
+  heap.emplace(0.0, u);
+  while (!heap.empty()) {
+    const auto [d, q] = heap.top();
+    heap.pop();
+    if (q == v) return d;
+    if (d > dist[static_cast<std::size_t>(q)]) continue;
+    for (const int n : w.adj[static_cast<std::size_t>(q)]) {
+      const double nd = d + (w.pos[static_cast<std::size_t>(q)] - w.pos[static_cast<std::size_t>(n)]).norm();
+      if (nd < dist[static_cast<std::size_t>(n)]) {
+        dist[static_cast<std::size_t>(n)] = nd;
+        heap.emplace(nd, n);
+      }
+    }
+  }
+  return std::numeric_limits<double>::infinity();
+}
+
+int recover_loops(WorkGraph& w, const VoxelGrid& g, const Forest& forest, double scale, int max_loops) {
+  if (max_loops <= 0) return 0;
+  struct Candidate {
+    int u, v;
+    std::uint64_t weight;
+    double length = 0.0;
+  };
+  std::vector<Candidate> candidates;
+  const int n = static_cast<int>(forest.voxel.size());
+  const auto weight = [&](std::int64_t i) {
+    const auto k = static_cast<std::size_t>(i);
+    return (static_cast<std::uint64_t>(g.views[k]) << 32) | g.votes[k];
+  };
+  for (int a = 0; a < n; ++a) {
+    for_each_neighbour(g, forest.voxel[static_cast<std::size_t>(a)], [&](std::int64_t j) {
+      const int b = forest.compact[static_cast<std::size_t>(j)];
+      if (b <= a || forest.parent[static_cast<std::size_t>(a)] == b || forest.parent[static_cast<std::size_t>(b)] == a)
+        return;  // each pair once; tree edges are not cuts
+      int u = w.find(a), v = w.find(b);
+      if (u < 0 || v < 0 || u == v) return;
+      if (u > v) std::swap(u, v);
+      candidates.push_back({u, v, std::min(weight(forest.voxel[static_cast<std::size_t>(a)]), weight(j))});
+    });
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+    return std::tie(x.u, x.v, y.weight) < std::tie(y.u, y.v, x.weight);
+  });
+  candidates.erase(std::unique(candidates.begin(), candidates.end(),
+                               [](const Candidate& x, const Candidate& y) { return x.u == y.u && x.v == y.v; }),
+                   candidates.end());
+  // Keep the cuts that pass the zone-of-influence test of §5.1.4; the longest cycles are the
+  // most significant tunnels. At most as many loops as the visual hull has tunnels.
+  std::vector<Candidate> valid;
+  for (auto& c : candidates) {
+    if (w.adjacent(c.u, c.v) || joined_locally(w, c.u, c.v, scale)) continue;
+    if (!segment_in_hull(g, w.pos[static_cast<std::size_t>(c.u)], w.pos[static_cast<std::size_t>(c.v)])) continue;
+    c.length = path_length(w, c.u, c.v);
+    valid.push_back(c);
+  }
+  std::stable_sort(valid.begin(), valid.end(), [](const Candidate& x, const Candidate& y) {
+    return std::tie(y.length, y.weight) < std::tie(x.length, x.weight);
+  });
+  int closed = 0;
+  for (const auto& c : valid) {
+    if (closed >= max_loops) break;
+    if (w.adjacent(c.u, c.v) || joined_locally(w, c.u, c.v, scale)) continue;
+    w.add_edge(c.u, c.v);
+    ++closed;
+  }
+  return closed;
+}
+
+SkeletonGraph extract(const WorkGraph& w) {
+  std::vector<int> id(static_cast<std::size_t>(w.size()), -1);
+  int n = 0;
+  for (int v = 0; v < w.size(); ++v)
+    if (w.alive[static_cast<std::size_t>(v)]) id[static_cast<std::size_t>(v)] = n++;
+  SkeletonGraph out;
+  out.nodes.resize(n, 3);
+  out.radius.resize(n);
+  for (int v = 0; v < w.size(); ++v) {
+    const int i = id[static_cast<std::size_t>(v)];
+    if (i < 0) continue;
+    out.nodes.row(i) = w.pos[static_cast<std::size_t>(v)].transpose();
+    out.radius(i) = w.radius[static_cast<std::size_t>(v)];
+    for (const int m : w.adj[static_cast<std::size_t>(v)])
+      if (v < m) out.edges.push_back({i, id[static_cast<std::size_t>(m)]});
+  }
+  return canonical(out);
+}
+
+}  // namespace
+
+int hull_first_betti(const VoxelGrid& g) {
+  const auto in = [&](int x, int y, int z) {
+    return x >= 0 && y >= 0 && z >= 0 && x < g.nx && y < g.ny && z < g.nz && g.hull[static_cast<std::size_t>(g.index(x, y, z))];
+  };
+  // Cells of the cubical complex: a lattice cell belongs to it when one of its voxels does.
+  std::int64_t chi = 0;
+  for (int z = 0; z <= g.nz; ++z)
+    for (int y = 0; y <= g.ny; ++y)
+      for (int x = 0; x <= g.nx; ++x) {
+        const bool v000 = in(x, y, z), v100 = in(x - 1, y, z), v010 = in(x, y - 1, z), v110 = in(x - 1, y - 1, z);
+        const bool v001 = in(x, y, z - 1), v101 = in(x - 1, y, z - 1), v011 = in(x, y - 1, z - 1),
+                   v111 = in(x - 1, y - 1, z - 1);
+        chi += v000 ? -1 : 0;                                                 // cube (x, y, z)
+        chi += (v000 || v100 || v010 || v110 || v001 || v101 || v011 || v111);  // vertex
+        chi -= (v000 || v010 || v001 || v011);  // edge along x from (x, y, z)
+        chi -= (v000 || v100 || v001 || v101);  // edge along y
+        chi -= (v000 || v100 || v010 || v110);  // edge along z
+        chi += (v000 || v001);                  // face xy-normal... (x, y) square at height z
+        chi += (v000 || v010);                  // face with normal y
+        chi += (v000 || v100);                  // face with normal x
+      }
+  // b0: 26-components of the hull; b2: 6-components of the complement not touching the border.
+  const std::size_t N = g.size();
+  std::vector<std::uint8_t> seen(N, 0);
+  std::vector<std::int64_t> stack;
+  int b0 = 0, b2 = 0;
+  const auto flood = [&](std::int64_t s, bool hull, int conn) {
+    bool border = false;
+    stack.assign(1, s);
+    seen[static_cast<std::size_t>(s)] = 1;
+    while (!stack.empty()) {
+      const std::int64_t i = stack.back();
+      stack.pop_back();
+      const int x = static_cast<int>(i % g.nx), y = static_cast<int>((i / g.nx) % g.ny),
+                z = static_cast<int>(i / (static_cast<std::int64_t>(g.nx) * g.ny));
+      if (x == 0 || y == 0 || z == 0 || x == g.nx - 1 || y == g.ny - 1 || z == g.nz - 1) border = true;
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (std::abs(dx) + std::abs(dy) + std::abs(dz) > conn || (dx == 0 && dy == 0 && dz == 0)) continue;
+            const int a = x + dx, b = y + dy, c = z + dz;
+            if (a < 0 || b < 0 || c < 0 || a >= g.nx || b >= g.ny || c >= g.nz) continue;
+            const std::int64_t j = g.index(a, b, c);
+            if (seen[static_cast<std::size_t>(j)] || (g.hull[static_cast<std::size_t>(j)] != 0) != hull) continue;
+            seen[static_cast<std::size_t>(j)] = 1;
+            stack.push_back(j);
+          }
+    }
+    return border;
+  };
+  for (std::size_t i = 0; i < N; ++i) {
+    if (seen[i]) continue;
+    if (g.hull[i]) {
+      flood(static_cast<std::int64_t>(i), true, 3);
+      ++b0;
+    } else if (!flood(static_cast<std::int64_t>(i), false, 1)) {
+      ++b2;
+    }
+  }
+  return static_cast<int>(b0 + b2 - chi);
+}
+
+SkeletonGraph voxel_skeleton(const VoxelGrid& grid, const TopologyParams& params, TopologyCounts& counts,
+                             StageTimes& times) {
+  Timer timer;
+  const double zone_scale = params.zone_scale;
+  const std::vector<std::uint8_t> strong = consistent_voxels(grid, params.min_views, zone_scale);
+  const Forest forest = org_forest(grid, strong);
+  WorkGraph w = tree_graph(grid, forest, strong);
+  w.tolerance = std::sqrt(3.0) * grid.h;
+  prune_weak_leaves(w, params.min_views);
+  propagate_radii(w);
+  for (int v = 0; v < w.size(); ++v) counts.tree_nodes += w.alive[static_cast<std::size_t>(v)];
+  times.emplace_back("spanning_tree", timer.seconds());
+  timer.reset();
+  counts.pruned_branches += perceptual_core(w, zone_scale);
+  counts.collapsed_branches += collapse_branches(w, zone_scale);
+  if (params.loops) counts.loops_closed += recover_loops(w, grid, forest, zone_scale, hull_first_betti(grid));
+  times.emplace_back("topology", timer.seconds());
+  return extract(w);
+}
+
+}  // namespace polyskel::skeleton::detail
