@@ -14,14 +14,14 @@ namespace polyskel::polycut {
 double LabelingEnergy::pair_cost(size_t pair, int label_p, int label_q) const {
   if (label_p == label_q) return 0.0;
   if (are_opposite(label_p, label_q)) return kHardCost;
-  return pair_weights[pair];
+  return (*pair_weights)[pair];
 }
 
 double LabelingEnergy::evaluate(const Eigen::VectorXi& labels) const {
   double total = 0.0;
   for (int p = 0; p < n_nodes(); ++p) total += unary(p, labels(p));
-  for (size_t i = 0; i < pairs.size(); ++i)
-    total += pair_cost(i, labels(pairs[i][0]), labels(pairs[i][1]));
+  for (size_t i = 0; i < pairs->size(); ++i)
+    total += pair_cost(i, labels((*pairs)[i][0]), labels((*pairs)[i][1]));
   return total;
 }
 
@@ -29,33 +29,24 @@ namespace {
 
 using Graph = maxflow::Graph<double, double, double>;
 
-/// Incidence of pairs per node, so each move only visits the pairs of its free nodes.
 struct PairIncidence {
-  std::vector<int> offsets, pair_index;
-  PairIncidence(const LabelingEnergy& energy) {
-    const int n = energy.n_nodes();
-    offsets.assign(static_cast<size_t>(n) + 1, 0);
-    for (const auto& pq : energy.pairs) ++offsets[static_cast<size_t>(pq[0]) + 1], ++offsets[static_cast<size_t>(pq[1]) + 1];
-    for (int i = 0; i < n; ++i) offsets[static_cast<size_t>(i) + 1] += offsets[static_cast<size_t>(i)];
-    pair_index.resize(static_cast<size_t>(offsets.back()));
-    std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
-    for (size_t i = 0; i < energy.pairs.size(); ++i) {
-      pair_index[static_cast<size_t>(cursor[static_cast<size_t>(energy.pairs[i][0])]++)] = static_cast<int>(i);
-      pair_index[static_cast<size_t>(cursor[static_cast<size_t>(energy.pairs[i][1])]++)] = static_cast<int>(i);
-    }
-  }
+  const std::vector<int>& offsets;
+  const std::vector<int>& pair_index;
 };
 
 class ExpansionSolver {
  public:
   ExpansionSolver(const LabelingEnergy& energy, std::span<const std::uint8_t> active)
-      : energy_(energy), incidence_(energy), node_of_(static_cast<size_t>(energy.n_nodes()), -1) {
+      : energy_(energy),
+        incidence_storage_(energy.incidence ? energy.incidence : build_pair_incidence(*energy.pairs, energy.n_nodes())),
+        incidence_{incidence_storage_->first, incidence_storage_->second},
+        node_of_(static_cast<size_t>(energy.n_nodes()), -1) {
     for (int p = 0; p < energy.n_nodes(); ++p)
       if (active.empty() || active[static_cast<size_t>(p)]) free_nodes_.push_back(p);
   }
 
-  /// One expansion move towards `alpha`; returns true when it lowered the energy.
-  bool expand(int alpha, Eigen::VectorXi& labels) {
+  /// One expansion move towards `alpha`; returns the (negative) energy change, or 0.
+  double expand(int alpha, Eigen::VectorXi& labels) {
     movable_.clear();
     const int anti_alpha = opposite_label(alpha);
     for (int p : free_nodes_) {
@@ -64,7 +55,7 @@ class ExpansionSolver {
       if (touches_label(p, anti_alpha, labels)) continue;
       movable_.push_back(p);
     }
-    if (movable_.empty()) return false;
+    if (movable_.empty()) return 0.0;
     for (size_t i = 0; i < movable_.size(); ++i) node_of_[static_cast<size_t>(movable_[i])] = static_cast<int>(i);
 
     Graph graph(static_cast<int>(movable_.size()), static_cast<int>(movable_.size()) * 8);
@@ -80,7 +71,7 @@ class ExpansionSolver {
       const int node_p = node_of_[static_cast<size_t>(p)];
       for (int k = incidence_.offsets[static_cast<size_t>(p)]; k < incidence_.offsets[static_cast<size_t>(p) + 1]; ++k) {
         const auto pair = static_cast<size_t>(incidence_.pair_index[static_cast<size_t>(k)]);
-        const int a = energy_.pairs[pair][0], b = energy_.pairs[pair][1];
+        const int a = (*energy_.pairs)[pair][0], b = (*energy_.pairs)[pair][1];
         const int q = a == p ? b : a;
         const int node_q = node_of_[static_cast<size_t>(q)];
         if (node_q >= 0 && q < p) continue;  // a pair of two movable nodes is added once
@@ -95,34 +86,44 @@ class ExpansionSolver {
     }
     graph.maxflow();
 
-    Eigen::VectorXi proposal = labels;
-    bool changed = false;
+    changed_.clear();
     for (size_t i = 0; i < movable_.size(); ++i)
-      if (graph.what_segment(static_cast<int>(i)) == Graph::SINK) {
-        proposal(movable_[i]) = alpha;
-        changed = true;
-      }
+      if (graph.what_segment(static_cast<int>(i)) == Graph::SINK) changed_.push_back(movable_[i]);
     for (int p : movable_) node_of_[static_cast<size_t>(p)] = -1;
-    if (!changed) return false;
-    const double before = local_energy(labels), after = local_energy(proposal);
-    if (!(after < before - 1e-12 * std::max(1.0, std::abs(before)))) return false;
-    labels = std::move(proposal);
-    return true;
+    if (changed_.empty()) return 0.0;
+    const double change = energy_change(changed_, alpha, labels);
+    if (!(change < 0.0)) return 0.0;
+    for (int p : changed_) labels(p) = alpha;
+    return change;
   }
 
-  /// Energy restricted to the terms a move can change (unaries and pairs of free nodes).
-  double local_energy(const Eigen::VectorXi& labels) const {
-    double total = 0.0;
-    for (int p : free_nodes_) total += energy_.unary(p, labels(p));
-    for (size_t i = 0; i < energy_.pairs.size(); ++i) total += energy_.pair_cost(i, labels(energy_.pairs[i][0]), labels(energy_.pairs[i][1]));
-    return total;
+  /// E(after) - E(before) when the nodes of `changed` switch to alpha: their unaries and the
+  /// pairs they belong to (a pair of two changed nodes counted once).
+  double energy_change(const std::vector<int>& changed, int alpha, const Eigen::VectorXi& labels) {
+    for (int p : changed) node_of_[static_cast<size_t>(p)] = 0;  // mark as changed
+    double delta = 0.0;
+    for (int p : changed) {
+      delta += energy_.unary(p, alpha) - energy_.unary(p, labels(p));
+      for (int k = incidence_.offsets[static_cast<size_t>(p)]; k < incidence_.offsets[static_cast<size_t>(p) + 1]; ++k) {
+        const auto pair = static_cast<size_t>(incidence_.pair_index[static_cast<size_t>(k)]);
+        const auto& pq = (*energy_.pairs)[pair];
+        const int q = pq[0] == p ? pq[1] : pq[0];
+        const bool q_changed = node_of_[static_cast<size_t>(q)] == 0;
+        if (q_changed && q < p) continue;
+        const int lq_after = q_changed ? alpha : labels(q);
+        delta += energy_.pair_cost(pair, alpha, lq_after) - energy_.pair_cost(pair, labels(p), labels(q));
+      }
+    }
+    for (int p : changed) node_of_[static_cast<size_t>(p)] = -1;
+    // A relative tolerance keeps round-off from accepting moves that change nothing.
+    return delta < -1e-12 ? delta : 0.0;
   }
 
  private:
   /// Does p share a pair with a node labelled `label`?
   bool touches_label(int p, int label, const Eigen::VectorXi& labels) const {
     for (int k = incidence_.offsets[static_cast<size_t>(p)]; k < incidence_.offsets[static_cast<size_t>(p) + 1]; ++k) {
-      const auto& pq = energy_.pairs[static_cast<size_t>(incidence_.pair_index[static_cast<size_t>(k)])];
+      const auto& pq = (*energy_.pairs)[static_cast<size_t>(incidence_.pair_index[static_cast<size_t>(k)])];
       if (labels(pq[0] == p ? pq[1] : pq[0]) == label) return true;
     }
     return false;
@@ -134,7 +135,7 @@ class ExpansionSolver {
   /// E = e00 + (e10 - e00) x_p + (e11 - e10) x_q + (e01 + e10 - e00 - e11) (1 - x_p) x_q.
   void add_pairwise(Graph& graph, size_t pair, int p, int q, int node_p, int node_q, int alpha,
                     const Eigen::VectorXi& labels) const {
-    const double w = energy_.pair_weights[pair];
+    const double w = (*energy_.pair_weights)[pair];
     const int lp = labels(p), lq = labels(q);
     // Keeping an opposite pair (an infeasible start) costs K; either switch removes it.
     const double e00 = are_opposite(lp, lq) ? LabelingEnergy::kHardCost : (lp != lq ? w : 0.0);
@@ -154,38 +155,54 @@ class ExpansionSolver {
   }
 
   const LabelingEnergy& energy_;
+  std::shared_ptr<const std::pair<std::vector<int>, std::vector<int>>> incidence_storage_;
   PairIncidence incidence_;
   std::vector<int> node_of_;
   std::vector<int> free_nodes_;
   std::vector<int> movable_;
+  std::vector<int> changed_;
 };
 
 }  // namespace
+
+std::shared_ptr<const std::pair<std::vector<int>, std::vector<int>>> build_pair_incidence(
+    const LabelingEnergy::Pairs& pairs, int n_nodes) {
+  auto result = std::make_shared<std::pair<std::vector<int>, std::vector<int>>>();
+  auto& [offsets, index] = *result;
+  offsets.assign(static_cast<size_t>(n_nodes) + 1, 0);
+  for (const auto& pq : pairs) ++offsets[static_cast<size_t>(pq[0]) + 1], ++offsets[static_cast<size_t>(pq[1]) + 1];
+  for (int i = 0; i < n_nodes; ++i) offsets[static_cast<size_t>(i) + 1] += offsets[static_cast<size_t>(i)];
+  index.resize(static_cast<size_t>(offsets.back()));
+  std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    index[static_cast<size_t>(cursor[static_cast<size_t>(pairs[i][0])]++)] = static_cast<int>(i);
+    index[static_cast<size_t>(cursor[static_cast<size_t>(pairs[i][1])]++)] = static_cast<int>(i);
+  }
+  return result;
+}
 
 AlphaExpansionStats minimize_by_alpha_expansion(const LabelingEnergy& energy,
                                                 Eigen::VectorXi& labels,
                                                 std::span<const std::uint8_t> active,
                                                 const AlphaExpansionOptions& options) {
   POLYSKEL_CHECK(labels.size() == energy.n_nodes(), "labelling size mismatch");
-  POLYSKEL_CHECK(energy.pairs.size() == energy.pair_weights.size(), "pair weights size mismatch");
+  POLYSKEL_CHECK(energy.pairs && energy.pair_weights && energy.pairs->size() == energy.pair_weights->size(),
+                 "pair weights size mismatch");
   AlphaExpansionStats stats;
   ExpansionSolver solver(energy, active);
-  stats.initial_energy = energy.evaluate(labels);
-  double current = stats.initial_energy;
   for (int sweep = 0; sweep < options.max_sweeps; ++sweep) {
     ++stats.sweeps;
-    bool any = false;
-    for (int alpha = 0; alpha < kNumLabels; ++alpha)
-      if (solver.expand(alpha, labels)) {
-        any = true;
+    double gain = 0.0;
+    for (int alpha = 0; alpha < kNumLabels; ++alpha) {
+      const double change = solver.expand(alpha, labels);
+      if (change < 0.0) {
+        gain -= change;
         ++stats.moves_accepted;
       }
-    const double next = energy.evaluate(labels);
-    const bool small_gain = current - next <= options.relative_tolerance * std::max(1.0, std::abs(current));
-    current = next;
-    if (!any || small_gain) break;
+    }
+    stats.energy_decrease += gain;
+    if (gain <= 0.0 || gain <= options.relative_tolerance * stats.energy_decrease) break;
   }
-  stats.final_energy = current;
   return stats;
 }
 

@@ -52,7 +52,7 @@ void trace_boundaries(const TriMesh& mesh, const geometry::MeshAdjacency& adjace
   }
   auto is_node = [&](int v) {
     const auto n = incident[static_cast<size_t>(v)].size();
-    return (n > 0 && n != 2) || analysis.vertex_charts[static_cast<size_t>(v)].size() >= 3;
+    return (n > 0 && n != 2) || analysis.vertex_charts.row_size(v) >= 3;
   };
   std::vector<char> used(static_cast<size_t>(adjacency.n_edges()), 0);
   auto other_end = [&](int e, int v) { return adjacency.edges(e, 0) == v ? adjacency.edges(e, 1) : adjacency.edges(e, 0); };
@@ -108,11 +108,19 @@ ChartAnalysis analyze_charts(const TriMesh& mesh, const geometry::MeshAdjacency&
   }
 
   // Vertex -> charts.
-  analysis.vertex_charts.assign(static_cast<size_t>(mesh.n_vertices()), {});
+  auto& vc = analysis.vertex_charts;
+  vc.offsets.assign(1, 0);
+  vc.indices.clear();
+  vc.indices.reserve(adjacency.vertex_faces.indices.size());
   for (int v = 0; v < mesh.n_vertices(); ++v) {
-    auto& charts = analysis.vertex_charts[static_cast<size_t>(v)];
-    for (int f : adjacency.vertex_faces.row(v)) charts.push_back(analysis.chart_of_face(f));
-    sort_unique(charts);
+    const auto begin = vc.indices.size();
+    for (int f : adjacency.vertex_faces.row(v)) {
+      const int c = analysis.chart_of_face(f);
+      if (std::find(vc.indices.begin() + static_cast<long>(begin), vc.indices.end(), c) == vc.indices.end())
+        vc.indices.push_back(c);
+    }
+    std::sort(vc.indices.begin() + static_cast<long>(begin), vc.indices.end());
+    vc.offsets.push_back(static_cast<int>(vc.indices.size()));
   }
 
   // Boundary edges and edge adjacency.
@@ -142,7 +150,7 @@ ChartAnalysis analyze_charts(const TriMesh& mesh, const geometry::MeshAdjacency&
   }
   std::vector<std::pair<int, int>> vertex_only_opposite;
   for (int v = 0; v < mesh.n_vertices(); ++v) {
-    const auto& charts = analysis.vertex_charts[static_cast<size_t>(v)];
+    const auto charts = analysis.vertex_charts.row(v);
     if (charts.size() >= 3) {
       analysis.corners.push_back(v);
       if (analysis.boundary_valence[static_cast<size_t>(v)] != 3) ++analysis.n_corners_bad_valence;

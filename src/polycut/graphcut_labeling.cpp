@@ -37,6 +37,8 @@ PolycubeEnergy::PolycubeEnergy(const TriMesh& mesh, const geometry::MeshAdjacenc
     }
 
   // Edge pairs carry the compactness term; vertex-only pairs only the opposite-label rule.
+  LabelingEnergy::Pairs pairs;
+  std::vector<double> weights;
   double mean_length = 0.0;
   int n_manifold = 0;
   for (int e = 0; e < adjacency.n_edges(); ++e)
@@ -52,8 +54,8 @@ PolycubeEnergy::PolycubeEnergy(const TriMesh& mesh, const geometry::MeshAdjacenc
                                      options.compactness_sigma);
     const double length = (mesh.vertex(adjacency.edges(e, 0)) - mesh.vertex(adjacency.edges(e, 1))).norm();
     const double weight = options.area_weighted && mean_length > 0 ? length / mean_length : 1.0;
-    pairs_.push_back({std::min(faces[0], faces[1]), std::max(faces[0], faces[1])});
-    pair_weights_.push_back(options.compactness * dihedral * weight);
+    pairs.push_back({std::min(faces[0], faces[1]), std::max(faces[0], faces[1])});
+    weights.push_back(options.compactness * dihedral * weight);
   }
   for (int f = 0; f < n_faces; ++f)
     for (int g : geometry::faces_sharing_a_vertex(mesh, adjacency, f)) {
@@ -61,9 +63,12 @@ PolycubeEnergy::PolycubeEnergy(const TriMesh& mesh, const geometry::MeshAdjacenc
       bool shares_edge = false;
       for (int k = 0; k < 3; ++k) shares_edge |= adjacency.face_faces(f, k) == g;
       if (shares_edge) continue;
-      pairs_.push_back({f, g});
-      pair_weights_.push_back(0.0);
+      pairs.push_back({f, g});
+      weights.push_back(0.0);
     }
+  pairs_ = std::make_shared<const LabelingEnergy::Pairs>(std::move(pairs));
+  pair_weights_ = std::make_shared<const std::vector<double>>(std::move(weights));
+  incidence_ = build_pair_incidence(*pairs_, n_faces);
 }
 
 LabelingEnergy PolycubeEnergy::make(const Eigen::Matrix<double, Eigen::Dynamic, 6>* bias,
@@ -78,6 +83,7 @@ LabelingEnergy PolycubeEnergy::make(const Eigen::Matrix<double, Eigen::Dynamic, 
         if (!((*allowed)[static_cast<size_t>(f)] >> l & 1)) energy.unary(f, l) = LabelingEnergy::kHardCost;
   energy.pairs = pairs_;
   energy.pair_weights = pair_weights_;
+  energy.incidence = incidence_;
   return energy;
 }
 

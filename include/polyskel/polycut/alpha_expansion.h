@@ -13,7 +13,9 @@
 /// each move at a few milliseconds. An infeasible start (after freezing charts of another
 /// branch) is handled by truncation, and a move is accepted only if it lowers the energy.
 
+#include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -23,9 +25,14 @@ namespace polyskel::polycut {
 
 /// The energy E(L) = sum_p U(p, L_p) + sum_{pq} w_pq [L_p != L_q] + K [L_p, L_q opposite].
 struct LabelingEnergy {
+  using Pairs = std::vector<std::array<int, 2>>;
   Eigen::Matrix<double, Eigen::Dynamic, 6> unary;  ///< #nodes x 6 (forbidden labels: kHardCost)
-  std::vector<std::array<int, 2>> pairs;           ///< node pairs that must not be opposite
-  std::vector<double> pair_weights;                ///< Potts weight per pair (0: constraint only)
+  /// Node pairs that must not be opposite, and their Potts weights (0: constraint only);
+  /// shared, since the many energies of one hill climbing differ only in their unaries.
+  std::shared_ptr<const Pairs> pairs;
+  std::shared_ptr<const std::vector<double>> pair_weights;
+  /// Pairs per node (CSR: offsets #nodes+1, indices into pairs); built on demand when null.
+  std::shared_ptr<const std::pair<std::vector<int>, std::vector<int>>> incidence;
 
   /// Cost standing for "infinite": far above any reachable energy, far below overflow.
   static constexpr double kHardCost = 1e9;
@@ -35,16 +42,19 @@ struct LabelingEnergy {
   [[nodiscard]] double evaluate(const Eigen::VectorXi& labels) const;
 };
 
+/// Builds the per-node pair incidence of `pairs` (for LabelingEnergy::incidence).
+std::shared_ptr<const std::pair<std::vector<int>, std::vector<int>>> build_pair_incidence(
+    const LabelingEnergy::Pairs& pairs, int n_nodes);
+
 struct AlphaExpansionOptions {
   int max_sweeps = 8;            ///< full cycles over the six labels
-  double relative_tolerance = 1e-9;  ///< stop when a sweep lowers E by less than this fraction
+  double relative_tolerance = 1e-6;  ///< stop when a sweep gains less than this fraction of the total gain
 };
 
 struct AlphaExpansionStats {
   int sweeps = 0;
   int moves_accepted = 0;
-  double initial_energy = 0.0;
-  double final_energy = 0.0;
+  double energy_decrease = 0.0;  ///< E(start) - E(end) >= 0
 };
 
 /// Minimises `energy` by alpha-expansion, starting from and overwriting `labels`.

@@ -54,8 +54,8 @@ struct ChartAnalysis {
     return n_opposite_edge_adjacencies == 0 && n_opposite_vertex_adjacencies == 0 &&
            n_charts_with_few_neighbours == 0 && n_corners_bad_valence == 0;
   }
-  /// Charts that touch vertex v (through its faces), ascending.
-  std::vector<std::vector<int>> vertex_charts;
+  /// Charts that touch vertex v (through its faces), ascending: vertex_charts.row(v).
+  geometry::CompressedRows vertex_charts;
 };
 
 /// Analyses `labels` on `mesh`. @pre mesh is edge-manifold; labels in [0, 6).

@@ -61,8 +61,9 @@ class PolycubeEnergy {
   Eigen::MatrixX3d normals_;
   Eigen::VectorXd face_weights_;
   Eigen::Matrix<double, Eigen::Dynamic, 6> fidelity_;
-  std::vector<std::array<int, 2>> pairs_;
-  std::vector<double> pair_weights_;
+  std::shared_ptr<const LabelingEnergy::Pairs> pairs_;
+  std::shared_ptr<const std::vector<double>> pair_weights_;
+  std::shared_ptr<const std::pair<std::vector<int>, std::vector<int>>> incidence_;
 };
 
 /// The graph-cut labelling of §2.4.1 from a feasible start (the best single label).

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file
+/// Iterative local search via hill climbing, thesis §2.4.2 (PolyCut, ACM TOG 2013).
+///
+/// Six branches {X,Y,Z} x {less, more} each add a bias of +-delta to the fidelity of the two
+/// labels of their axis within a radius of every active turning point, then re-run the graph
+/// cut there. Charts that are valid with all-monotone boundaries are frozen: their triangles
+/// keep their label, and triangles sharing an edge or a vertex with them may take neither
+/// that label nor its opposite. Communication between branches:
+/// - fast: newly frozen charts are frozen in every branch; branches otherwise independent;
+/// - restart: when a chart is frozen or split in some branch, every branch restarts from
+///   that branch's labelling and bias;
+/// - auto: fast, then restart from the best state once fast stalls.
+/// The search ends when a branch is valid with no turning point, or at the iteration or time
+/// cap with `converged = false`.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "polyskel/core/progress.h"
+#include "polyskel/polycut/chart_analysis.h"
+#include "polyskel/polycut/graphcut_labeling.h"
+#include "polyskel/polycut/turning_points.h"
+
+namespace polyskel::polycut {
+
+enum class HillClimbingStrategy { Fast, Restart, Auto };
+
+struct HillClimbingOptions {
+  double bias_delta = 0.01;            ///< delta of §2.4.2: additive fidelity bias per step
+  double bias_radius_rel = 0.05;       ///< §2.4.2: bias radius, fraction of the bbox diagonal
+  HillClimbingStrategy strategy = HillClimbingStrategy::Auto;
+  int max_iterations = 600;            ///< iteration cap (thesis: "a few dozen to a few hundred")
+  double max_seconds = 120.0;          ///< wall-clock cap
+  int stall_iterations = 60;           ///< auto: iterations without progress before restarting
+  /// Beyond the thesis: while no turning point is resolved and no chart frozen for
+  /// `bias_growth_interval` iterations, the per-step bias grows by this factor (reset on
+  /// progress). 1 gives the thesis' constant delta; the default reaches the same solutions
+  /// as larger constant deltas in a fraction of the iterations.
+  double bias_growth = 1.0;
+  int bias_growth_interval = 3;
+  double max_bias_scale = 64.0;
+  TurningPointOptions turning_points;  ///< monotonicity detector
+};
+
+struct HillClimbingResult {
+  Labeling labels;
+  bool converged = false;      ///< valid with no turning point
+  int iterations = 0;
+  int n_frozen_charts = 0;
+  int n_restarts = 0;
+  bool used_restart = false;   ///< the restartable strategy ran
+  std::string stop_reason;
+};
+
+/// Hill-climbs from `initial` (ideally valid). Deterministic for any thread count.
+HillClimbingResult hill_climb_labeling(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency,
+                                       const PolycubeEnergy& problem, const Labeling& initial,
+                                       const HillClimbingOptions& options = {},
+                                       const ProgressCallback& progress = {});
+
+/// Total turning points of a labelling (sum over boundaries).
+int count_turning_points(const TriMesh& mesh, const ChartAnalysis& analysis,
+                         const TurningPointOptions& options = {});
+
+}  // namespace polyskel::polycut

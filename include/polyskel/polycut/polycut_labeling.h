@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file
+/// The PolyCut labelling pipeline (thesis §2.3-2.4.2): graph cut (§2.4.1), validity repair
+/// (corner splitting §2.4.1, chart merging §2.4.2), hill climbing until every boundary is
+/// monotone (§2.4.2). The one call most users need for a labelling.
+///
+/// Beyond the thesis: a mesh too coarse to carry a valid labelling (a CAD tessellation
+/// whose corners have no triangles to spare) is refined by 1-to-4 splits, which keep the
+/// geometry exactly, and labelled again; the result then refers to the refined surface.
+
+#include <string>
+
+#include "polyskel/core/progress.h"
+#include "polyskel/core/timer.h"
+#include "polyskel/polycut/graphcut_labeling.h"
+#include "polyskel/polycut/hill_climbing.h"
+#include "polyskel/polycut/validity_repair.h"
+
+namespace polyskel::polycut {
+
+struct PolycubeLabelingOptions {
+  GraphCutLabelingOptions graph_cut;
+  ValidityRepairOptions repair;
+  HillClimbingOptions hill_climbing;
+  bool refine_when_needed = true;   ///< 1-to-4 refinement when no valid labelling is found
+  int max_refinements = 3;
+  int max_refined_faces = 500000;   ///< never refine beyond this many triangles
+};
+
+/// Statistics of one labelling, as reported (and as the independent checker computes them).
+struct LabelingSummary {
+  int n_charts = 0;
+  int n_corners = 0;
+  int n_boundaries = 0;
+  int n_turning_points = 0;              ///< our detector (graph-cut rule or persistence)
+  int n_turning_points_persistence = 0;  ///< the checker's "coarse" count
+  int n_turning_points_strict = 0;       ///< every reversal of a non-flat edge
+  int n_opposite_edge_adjacencies = 0;
+  int n_opposite_vertex_adjacencies = 0;
+  int n_charts_with_few_neighbours = 0;
+  int n_corners_bad_valence = 0;
+  bool valid = false;
+  double fidelity_mean_deg = 0.0;        ///< area-weighted mean angle normal/label
+  double fidelity_max_deg = 0.0;
+};
+
+LabelingSummary summarize_labeling(const TriMesh& mesh, const Labeling& labels,
+                                   const TurningPointOptions& options = {});
+
+struct PolycubeLabelingResult {
+  TriMesh surface;                 ///< the labelled surface: the input, or its refinement
+  Labeling labels;                 ///< one label per triangle of `surface`
+  int n_refinements = 0;           ///< 1-to-4 refinements applied (0: surface == input)
+  bool flipped_orientation = false;///< input faces were oriented inwards (labels use outward normals)
+  bool converged = false;          ///< valid and every boundary monotone
+  std::string status;              ///< "valid and monotone", or why not
+  LabelingSummary initial;         ///< after the first graph cut
+  LabelingSummary final;
+  HillClimbingResult hill_climbing;
+  ValidityRepairStats repair;
+  StageTimes stage_seconds;
+};
+
+/// Labels a closed manifold mesh. @throws TopologyError when it is not closed and manifold.
+PolycubeLabelingResult compute_polycube_labeling(const TriMesh& mesh,
+                                                 const PolycubeLabelingOptions& options = {},
+                                                 const ProgressCallback& progress = {});
+
+/// Continues from an existing labelling of `mesh` (checks it, repairs it, hill-climbs).
+PolycubeLabelingResult refine_polycube_labeling(const TriMesh& mesh, const Labeling& labels,
+                                                const PolycubeLabelingOptions& options = {},
+                                                const ProgressCallback& progress = {});
+
+/// 1-to-4 midpoint subdivision (exact on planar faces).
+TriMesh subdivide_midpoint(const TriMesh& mesh);
+
+}  // namespace polyskel::polycut

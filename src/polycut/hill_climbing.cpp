@@ -1,0 +1,303 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/polycut/hill_climbing.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <limits>
+
+#include "polyskel/core/log.h"
+#include "polyskel/core/timer.h"
+#include "polyskel/geometry/mesh_measures.h"
+#include "polyskel/polycut/labeling_constraints.h"
+#include "polyskel/polycut/validity_repair.h"
+
+namespace polyskel::polycut {
+
+int count_turning_points(const TriMesh& mesh, const ChartAnalysis& analysis,
+                         const TurningPointOptions& options) {
+  int total = 0;
+  for (const auto& m : analyze_monotonicity(mesh, analysis, options)) total += m.n_turning_points;
+  return total;
+}
+
+namespace {
+
+/// Branch b biases the labels of axis kBranchAxis[b] by kBranchSign[b] * delta:
+/// +1 is "less" (the axis becomes costlier), -1 is "more".
+constexpr std::array<int, 6> kBranchAxis = {0, 0, 1, 1, 2, 2};
+constexpr std::array<double, 6> kBranchSign = {+1.0, -1.0, +1.0, -1.0, +1.0, -1.0};
+constexpr int kNumBranches = 6;
+
+struct Branch {
+  Labeling labels;
+  Eigen::Matrix<double, Eigen::Dynamic, 6> bias;
+  ChartAnalysis analysis;
+  std::vector<BoundaryMonotonicity> monotonicity;
+  int n_turning_points = 0;
+  int n_charts = 0;
+  bool valid = false;
+  [[nodiscard]] bool solved() const { return valid && n_turning_points == 0; }
+};
+
+class HillClimber {
+ public:
+  HillClimber(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency, const PolycubeEnergy& problem,
+              const HillClimbingOptions& options)
+      : mesh_(mesh),
+        adjacency_(adjacency),
+        problem_(problem),
+        options_(options),
+        radius_(options.bias_radius_rel * geometry::bounding_box(mesh.V).diagonal()),
+        locator_(mesh, radius_),
+        allowed_(static_cast<size_t>(mesh.n_faces()), kAllLabels),
+        frozen_(static_cast<size_t>(mesh.n_faces()), 0) {}
+
+  HillClimbingResult run(const Labeling& initial, const ProgressCallback& progress) {
+    HillClimbingResult result;
+    Timer timer;
+    std::vector<Branch> branches(kNumBranches);
+    for (auto& branch : branches) {
+      branch.labels = initial;
+      branch.bias = Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(mesh_.n_faces(), 6);
+      evaluate(branch);
+    }
+    bool restart = options_.strategy == HillClimbingStrategy::Restart;
+    result.used_restart = restart;
+    int best_turning_points = std::numeric_limits<int>::max();
+    int last_progress = 0;
+    const int initial_tp = branches[0].n_turning_points;
+    int solved = find_solved(branches);
+    while (solved < 0) {
+      if (result.iterations >= options_.max_iterations) {
+        result.stop_reason = "iteration cap reached";
+        break;
+      }
+      if (timer.seconds() > options_.max_seconds) {
+        result.stop_reason = "time cap reached";
+        break;
+      }
+      ++result.iterations;
+      tbb::parallel_for(0, kNumBranches, [&](int b) {
+        step(branches[static_cast<size_t>(b)], b);
+      });
+      const int newly_frozen = restart ? restart_on_event(branches, result) : freeze_good_charts(branches);
+      result.n_frozen_charts += newly_frozen;
+      int min_tp = std::numeric_limits<int>::max();
+      for (const auto& branch : branches) min_tp = std::min(min_tp, branch.n_turning_points);
+      if (newly_frozen > 0 || min_tp < best_turning_points) {
+        last_progress = result.iterations;
+        best_turning_points = std::min(best_turning_points, min_tp);
+        bias_scale_ = 1.0;
+      } else if ((result.iterations - last_progress) % options_.bias_growth_interval == 0) {
+        bias_scale_ = std::min(bias_scale_ * options_.bias_growth, options_.max_bias_scale);
+      }
+      if (options_.strategy == HillClimbingStrategy::Auto && !restart &&
+          result.iterations - last_progress >= options_.stall_iterations) {
+        // Fast stalled: restart every branch from the best one, restartable from now on.
+        restart = true;
+        result.used_restart = true;
+        const auto& best = branches[static_cast<size_t>(best_branch(branches))];
+        for (auto& branch : branches) branch = best;
+        last_progress = result.iterations;
+      }
+      solved = find_solved(branches);
+      logger().debug("hill climbing {}: {:.2f}s, frozen {}, turning points per branch {} {} {} {} {} {}",
+                     result.iterations, timer.seconds(), result.n_frozen_charts, branches[0].n_turning_points,
+                     branches[1].n_turning_points, branches[2].n_turning_points, branches[3].n_turning_points,
+                     branches[4].n_turning_points, branches[5].n_turning_points);
+      if (initial_tp > 0)
+        report_progress(progress, "hill climbing",
+                        std::max(static_cast<double>(result.iterations) / options_.max_iterations,
+                                 1.0 - static_cast<double>(min_tp) / initial_tp));
+    }
+    const int chosen = solved >= 0 ? solved : best_branch(branches);
+    result.labels = branches[static_cast<size_t>(chosen)].labels;
+    result.converged = solved >= 0;
+    if (result.converged) result.stop_reason = "valid and monotone";
+    return result;
+  }
+
+ private:
+  void evaluate(Branch& branch) const {
+    branch.analysis = analyze_charts(mesh_, adjacency_, branch.labels);
+    branch.monotonicity = analyze_monotonicity(mesh_, branch.analysis, options_.turning_points);
+    branch.n_turning_points = 0;
+    for (const auto& m : branch.monotonicity) branch.n_turning_points += m.n_turning_points;
+    branch.n_charts = branch.analysis.n_charts();
+    branch.valid = branch.analysis.valid();
+  }
+
+  /// Biases the fidelity around every active turning point and re-cuts there.
+  void step(Branch& branch, int b) const {
+    const int axis = kBranchAxis[static_cast<size_t>(b)];
+    const double delta = kBranchSign[static_cast<size_t>(b)] * options_.bias_delta * bias_scale_;
+    std::vector<int> near, region;
+    std::vector<char> in_region(static_cast<size_t>(mesh_.n_faces()), 0);
+    for (const auto& m : branch.monotonicity)
+      for (int v : m.turning_vertices) {
+        near.clear();
+        locator_.faces_near(mesh_.vertex(v), radius_, near);
+        for (int f : near) {
+          branch.bias(f, 2 * axis) += delta;
+          branch.bias(f, 2 * axis + 1) += delta;
+        }
+        near.clear();
+        locator_.faces_near(mesh_.vertex(v), 2.0 * radius_, near);
+        for (int f : near)
+          if (!frozen_[static_cast<size_t>(f)] && !in_region[static_cast<size_t>(f)]) {
+            in_region[static_cast<size_t>(f)] = 1;
+            region.push_back(f);
+          }
+      }
+    std::sort(region.begin(), region.end());
+    relabel_region(problem_, branch.labels, region, &branch.bias, &allowed_);
+    evaluate(branch);
+    if (!branch.valid) {
+      repair_validity(mesh_, adjacency_, problem_, branch.labels, allowed_);
+      evaluate(branch);
+    }
+  }
+
+  /// Is chart c valid with all-monotone boundaries (the freezing criterion)?
+  bool chart_is_good(const Branch& branch, int c) const {
+    const auto& a = branch.analysis;
+    const int label = a.chart_label[static_cast<size_t>(c)];
+    if (a.chart_neighbours[static_cast<size_t>(c)].size() < 4) return false;
+    for (int b : a.chart_boundaries[static_cast<size_t>(c)]) {
+      const auto& boundary = a.boundaries[static_cast<size_t>(b)];
+      if (boundary.loop || boundary.axis < 0) return false;
+      if (branch.monotonicity[static_cast<size_t>(b)].n_turning_points > 0) return false;
+      for (int end : {boundary.vertices.front(), boundary.vertices.back()})
+        if (a.vertex_charts.row_size(end) >= 3 && a.boundary_valence[static_cast<size_t>(end)] != 3)
+          return false;
+    }
+    for (int f : a.chart_faces[static_cast<size_t>(c)])
+      for (int k = 0; k < 3; ++k)
+        for (int d : a.vertex_charts.row(mesh_.F(f, k)))
+          if (are_opposite(label, a.chart_label[static_cast<size_t>(d)])) return false;
+    return true;
+  }
+
+  /// Freezes chart c of `branch` unless it conflicts with what is frozen already.
+  bool freeze(const Branch& branch, int c) {
+    const auto& faces = branch.analysis.chart_faces[static_cast<size_t>(c)];
+    const int label = branch.analysis.chart_label[static_cast<size_t>(c)];
+    for (int f : faces)
+      if (frozen_[static_cast<size_t>(f)] || !(allowed_[static_cast<size_t>(f)] >> label & 1)) return false;
+    for (int f : faces) {
+      frozen_[static_cast<size_t>(f)] = 1;
+      allowed_[static_cast<size_t>(f)] = static_cast<std::uint8_t>(1u << label);
+    }
+    const auto ring_mask = static_cast<std::uint8_t>(~((1u << label) | (1u << opposite_label(label))));
+    for (int f : faces)
+      for (int k = 0; k < 3; ++k)
+        for (int g : adjacency_.vertex_faces.row(mesh_.F(f, k)))
+          if (!frozen_[static_cast<size_t>(g)]) allowed_[static_cast<size_t>(g)] &= ring_mask;
+    return true;
+  }
+
+  /// Copies the frozen charts into a branch and re-cuts the faces that now break a mask.
+  void impose_frozen(Branch& branch, const Labeling& source) const {
+    std::vector<int> broken;
+    for (int f = 0; f < mesh_.n_faces(); ++f) {
+      if (frozen_[static_cast<size_t>(f)]) branch.labels(f) = source(f);
+      if (!(allowed_[static_cast<size_t>(f)] >> branch.labels(f) & 1)) broken.push_back(f);
+    }
+    if (!broken.empty()) {
+      auto region = grow_face_region(mesh_, adjacency_, broken, 2);
+      region.erase(std::remove_if(region.begin(), region.end(), [&](int f) { return frozen_[static_cast<size_t>(f)] != 0; }),
+                   region.end());
+      relabel_region(problem_, branch.labels, region, &branch.bias, &allowed_);
+    }
+    evaluate(branch);
+  }
+
+  /// Fast strategy: freeze every new good chart of every branch (in branch order) everywhere.
+  int freeze_good_charts(std::vector<Branch>& branches) {
+    int n_frozen = 0;
+    Labeling frozen_labels = branches[0].labels;
+    for (const auto& branch : branches)
+      for (int c = 0; c < branch.analysis.n_charts(); ++c) {
+        const auto& faces = branch.analysis.chart_faces[static_cast<size_t>(c)];
+        if (frozen_[static_cast<size_t>(faces.front())] || !chart_is_good(branch, c)) continue;
+        if (freeze(branch, c)) {
+          ++n_frozen;
+          for (int f : faces) frozen_labels(f) = branch.labels(f);
+        }
+      }
+    if (n_frozen > 0)
+      for (int f = 0; f < mesh_.n_faces(); ++f)
+        if (frozen_[static_cast<size_t>(f)]) frozen_labels(f) = allowed_label(f);
+    if (n_frozen > 0)
+      tbb::parallel_for(0, kNumBranches, [&](int b) { impose_frozen(branches[static_cast<size_t>(b)], frozen_labels); });
+    return n_frozen;
+  }
+
+  /// Restartable strategy: on the first branch (in order) where a chart becomes good or
+  /// splits, freeze its good charts and restart every branch from it.
+  int restart_on_event(std::vector<Branch>& branches, HillClimbingResult& result) {
+    for (int b = 0; b < kNumBranches; ++b) {
+      const Branch& branch = branches[static_cast<size_t>(b)];
+      int n_frozen = 0;
+      for (int c = 0; c < branch.analysis.n_charts(); ++c) {
+        const auto& faces = branch.analysis.chart_faces[static_cast<size_t>(c)];
+        if (!frozen_[static_cast<size_t>(faces.front())] && chart_is_good(branch, c) && freeze(branch, c)) ++n_frozen;
+      }
+      const bool split = branch.n_charts > previous_charts_;
+      if (n_frozen == 0 && !split) continue;
+      previous_charts_ = branch.n_charts;
+      const Branch source = branch;
+      for (auto& other : branches) other = source;
+      ++result.n_restarts;
+      return n_frozen;
+    }
+    return 0;
+  }
+
+  int allowed_label(int f) const {
+    for (int l = 0; l < kNumLabels; ++l)
+      if (allowed_[static_cast<size_t>(f)] == (1u << l)) return l;
+    return 0;
+  }
+
+  static int find_solved(const std::vector<Branch>& branches) {
+    for (int b = 0; b < kNumBranches; ++b)
+      if (branches[static_cast<size_t>(b)].solved()) return b;
+    return -1;
+  }
+
+  /// Valid first, then fewest turning points; ties to the lower branch.
+  static int best_branch(const std::vector<Branch>& branches) {
+    int best = 0;
+    for (int b = 1; b < kNumBranches; ++b) {
+      const auto& x = branches[static_cast<size_t>(b)];
+      const auto& y = branches[static_cast<size_t>(best)];
+      if (std::pair(!x.valid, x.n_turning_points) < std::pair(!y.valid, y.n_turning_points)) best = b;
+    }
+    return best;
+  }
+
+  const TriMesh& mesh_;
+  const geometry::MeshAdjacency& adjacency_;
+  const PolycubeEnergy& problem_;
+  const HillClimbingOptions& options_;
+  double radius_;
+  FaceLocator locator_;
+  std::vector<std::uint8_t> allowed_;
+  std::vector<std::uint8_t> frozen_;
+  int previous_charts_ = 0;
+  double bias_scale_ = 1.0;
+};
+
+}  // namespace
+
+HillClimbingResult hill_climb_labeling(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency,
+                                       const PolycubeEnergy& problem, const Labeling& initial,
+                                       const HillClimbingOptions& options, const ProgressCallback& progress) {
+  HillClimber climber(mesh, adjacency, problem, options);
+  return climber.run(initial, progress);
+}
+
+}  // namespace polyskel::polycut

@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/polycut/polycut_labeling.h"
+
+#include <cmath>
+#include <map>
+#include <numbers>
+
+#include "polyskel/core/error.h"
+#include "polyskel/core/log.h"
+#include "polyskel/geometry/mesh_measures.h"
+#include "polyskel/geometry/topology_report.h"
+
+namespace polyskel::polycut {
+
+LabelingSummary summarize_labeling(const TriMesh& mesh, const Labeling& labels,
+                                   const TurningPointOptions& options) {
+  const auto adjacency = geometry::build_adjacency(mesh);
+  const ChartAnalysis analysis = analyze_charts(mesh, adjacency, labels);
+  LabelingSummary s;
+  s.n_charts = analysis.n_charts();
+  s.n_corners = static_cast<int>(analysis.corners.size());
+  s.n_boundaries = static_cast<int>(analysis.boundaries.size());
+  for (const auto& m : analyze_monotonicity(mesh, analysis, options)) {
+    s.n_turning_points += m.n_turning_points;
+    s.n_turning_points_persistence += m.n_turning_points_persistence;
+    s.n_turning_points_strict += m.n_turning_points_strict;
+  }
+  s.n_opposite_edge_adjacencies = analysis.n_opposite_edge_adjacencies;
+  s.n_opposite_vertex_adjacencies = analysis.n_opposite_vertex_adjacencies;
+  s.n_charts_with_few_neighbours = analysis.n_charts_with_few_neighbours;
+  s.n_corners_bad_valence = analysis.n_corners_bad_valence;
+  s.valid = analysis.valid();
+  const Eigen::MatrixX3d N = geometry::face_normals(mesh);
+  const Eigen::VectorXd A = geometry::face_areas(mesh);
+  double weighted = 0.0, total = 0.0;
+  for (int f = 0; f < mesh.n_faces(); ++f) {
+    if (!(A(f) > 0.0)) continue;
+    const double dot = std::clamp(N.row(f).dot(label_direction(labels(f)).transpose()), -1.0, 1.0);
+    const double angle = std::acos(dot) * 180.0 / std::numbers::pi;
+    weighted += angle * A(f);
+    total += A(f);
+    s.fidelity_max_deg = std::max(s.fidelity_max_deg, angle);
+  }
+  s.fidelity_mean_deg = total > 0.0 ? weighted / total : 0.0;
+  return s;
+}
+
+TriMesh subdivide_midpoint(const TriMesh& mesh) {
+  std::map<std::pair<int, int>, int> midpoint;
+  std::vector<Vec3> points;
+  for (int v = 0; v < mesh.n_vertices(); ++v) points.push_back(mesh.vertex(v));
+  auto mid = [&](int a, int b) {
+    const auto key = std::minmax(a, b);
+    auto it = midpoint.find(key);
+    if (it != midpoint.end()) return it->second;
+    points.push_back(0.5 * (mesh.vertex(a) + mesh.vertex(b)));
+    return midpoint[key] = static_cast<int>(points.size()) - 1;
+  };
+  TriMesh out;
+  out.F.resize(4 * mesh.n_faces(), 3);
+  for (int f = 0; f < mesh.n_faces(); ++f) {
+    const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
+    const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
+    out.F.row(4 * f + 0) << a, ab, ca;
+    out.F.row(4 * f + 1) << ab, b, bc;
+    out.F.row(4 * f + 2) << ca, bc, c;
+    out.F.row(4 * f + 3) << ab, bc, ca;
+  }
+  out.V.resize(static_cast<Eigen::Index>(points.size()), 3);
+  for (size_t i = 0; i < points.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
+  return out;
+}
+
+namespace {
+
+/// Labels carried from a mesh to its 1-to-4 refinement (each child takes its parent's).
+Labeling refine_labels(const Labeling& labels) {
+  Labeling out(4 * labels.size());
+  for (Eigen::Index f = 0; f < labels.size(); ++f) out.segment(4 * f, 4).setConstant(labels(f));
+  return out;
+}
+
+void require_closed_manifold(const TriMesh& mesh) {
+  if (mesh.n_faces() == 0) throw TopologyError("the mesh has no triangles");
+  const auto report = geometry::compute_topology_report(mesh);
+  const std::string defect = report.first_defect();
+  if (!defect.empty()) throw TopologyError("a PolyCube needs a closed manifold mesh: " + defect);
+  if (report.n_degenerate_faces > 0)
+    logger().warn("{} degenerate triangles: they take their neighbours' labels", report.n_degenerate_faces);
+}
+
+/// One labelling attempt on a fixed surface.
+void label_surface(const TriMesh& surface, const Labeling* start, const PolycubeLabelingOptions& options,
+                   const ProgressCallback& progress, PolycubeLabelingResult& result) {
+  Timer timer;
+  const auto adjacency = geometry::build_adjacency(surface);
+  const PolycubeEnergy problem(surface, adjacency, options.graph_cut);
+  Labeling labels;
+  if (start != nullptr) {
+    labels = *start;
+  } else {
+    report_progress(progress, "graph cut", 0.0);
+    labels = compute_graphcut_labeling(surface, adjacency, options.graph_cut);
+  }
+  result.stage_seconds.emplace_back("graph_cut", timer.seconds());
+  result.initial = summarize_labeling(surface, labels, options.hill_climbing.turning_points);
+
+  timer.reset();
+  result.repair = repair_validity(surface, adjacency, problem, labels, {}, options.repair);
+  result.stage_seconds.emplace_back("validity_repair", timer.seconds());
+
+  timer.reset();
+  result.hill_climbing = hill_climb_labeling(surface, adjacency, problem, labels, options.hill_climbing, progress);
+  result.stage_seconds.emplace_back("hill_climbing", timer.seconds());
+  result.labels = result.hill_climbing.labels;
+  result.final = summarize_labeling(surface, result.labels, options.hill_climbing.turning_points);
+  result.converged = result.final.valid && result.final.n_turning_points == 0;
+}
+
+PolycubeLabelingResult run_pipeline(const TriMesh& input, const Labeling* start,
+                                    const PolycubeLabelingOptions& options, const ProgressCallback& progress) {
+  options.graph_cut.validate();
+  require_closed_manifold(input);
+  PolycubeLabelingResult result;
+  result.surface = input;
+  if (geometry::signed_volume(input) < 0.0) {
+    // Labels refer to outward normals; keep the input's triangles, only flip their normals.
+    result.surface.F.col(1).swap(result.surface.F.col(2));
+    result.flipped_orientation = true;
+  }
+  Labeling carried;
+  const Labeling* seed = start;
+  StageTimes times;
+  while (true) {
+    label_surface(result.surface, seed, options, progress, result);
+    times.insert(times.end(), result.stage_seconds.begin(), result.stage_seconds.end());
+    if (result.converged) break;
+    if (!options.refine_when_needed || result.n_refinements >= options.max_refinements ||
+        4L * result.surface.n_faces() > options.max_refined_faces)
+      break;
+    logger().info("no valid monotone labelling on {} triangles: refining 1-to-4", result.surface.n_faces());
+    Timer timer;
+    result.surface = subdivide_midpoint(result.surface);
+    ++result.n_refinements;
+    // Restart from scratch on the refined surface: a coarse failure is a poor seed.
+    seed = nullptr;
+    result.stage_seconds.clear();
+    times.emplace_back("refinement", timer.seconds());
+  }
+  result.stage_seconds = times;
+  if (result.flipped_orientation) result.surface.F.col(1).swap(result.surface.F.col(2));
+  result.status = result.converged ? "valid and monotone"
+                  : !result.final.valid ? "not converged: labelling invalid (" + result.hill_climbing.stop_reason + ")"
+                  : "not converged: " + std::to_string(result.final.n_turning_points) +
+                        " turning points left (" + result.hill_climbing.stop_reason + ")";
+  (void)carried;
+  (void)refine_labels;
+  return result;
+}
+
+}  // namespace
+
+PolycubeLabelingResult compute_polycube_labeling(const TriMesh& mesh, const PolycubeLabelingOptions& options,
+                                                 const ProgressCallback& progress) {
+  return run_pipeline(mesh, nullptr, options, progress);
+}
+
+PolycubeLabelingResult refine_polycube_labeling(const TriMesh& mesh, const Labeling& labels,
+                                                const PolycubeLabelingOptions& options,
+                                                const ProgressCallback& progress) {
+  if (labels.size() != mesh.n_faces())
+    throw InvalidInputError("the labelling has " + std::to_string(labels.size()) + " labels for " +
+                            std::to_string(mesh.n_faces()) + " triangles");
+  if (labels.size() > 0 && (labels.minCoeff() < 0 || labels.maxCoeff() >= kNumLabels))
+    throw InvalidInputError("labels must be in [0,5]");
+  return run_pipeline(mesh, &labels, options, progress);
+}
+
+}  // namespace polyskel::polycut
