@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <ctime>
 #include <filesystem>
 #include <map>
 #include <numbers>
@@ -234,15 +235,21 @@ int run_speed(const fs::path& a, const fs::path& b, int levels) {
              levels, source.n_vertices(), source.n_faces());
   for (auto [name, choice] : {std::pair{"thesis", RoiChoice::LargestArea}, std::pair{"consensus", RoiChoice::Consensus}}) {
     PoseRegistrationResult result;
-    const double seconds = median_seconds(7, [&] { result = register_poses(source, target, with_choice(choice)); });
+    constexpr int kRuns = 9;
+    const std::clock_t cpu_start = std::clock();
+    const double seconds = median_seconds(kRuns, [&] { result = register_poses(source, target, with_choice(choice)); });
+    const double cpu_ms = 1e3 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC / kRuns;
+    fmt::print("  {:<10} CPU time (all threads) per run {:.1f} ms\n", name, cpu_ms);
     std::string stages;
     for (const auto& [stage, s] : result.stats.times) stages += fmt::format(" {} {:.1f} ms", stage, 1e3 * s);
     fmt::print("  {:<10} median {:.1f} ms  (last run:{})  ROI {} vertices, area fraction {:.3f}\n", name, 1e3 * seconds,
                stages, result.stats.n_roi_vertices, result.stats.roi_area_fraction);
   }
   IcpResult icp;
-  const double seconds = median_seconds(1, [&] { icp = icp_point_to_point(source.V, target.V); });
-  fmt::print("  {:<10} {:.1f} ms, {} iterations\n", "icp", 1e3 * seconds, icp.iterations);
+  IcpOptions icp_options;
+  icp_options.max_iterations = 30;  // each iteration is a full nearest-neighbour pass
+  const double seconds = median_seconds(1, [&] { icp = icp_point_to_point(source.V, target.V, icp_options); });
+  fmt::print("  {:<10} {:.1f} ms, {} iterations (capped at 30)\n", "icp", 1e3 * seconds, icp.iterations);
   return 0;
 }
 

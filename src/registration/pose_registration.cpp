@@ -165,7 +165,11 @@ PoseRegistrationResult register_poses(const TriMesh& source, const TriMesh& targ
   stats.sigma = rois.sigma;
   stats.epsilon = rois.epsilon;
   if (rois.candidates.empty()) {
-    result.invalid_reason = "degenerate ROI: no vertex has the same Gaussian curvature in both poses";
+    result.invalid_reason =
+        rois.n_small_candidates > 0
+            ? fmt::format("degenerate ROI: the {} region(s) of unchanged curvature have fewer than 3 vertices",
+                          rois.n_small_candidates)
+            : std::string("degenerate ROI: no vertex has the same Gaussian curvature in both poses");
     fill_stats(result, source, target, rois);
     return result;
   }

@@ -61,16 +61,19 @@ std::vector<char> expanding_vertices(const detail::OneRings& rings, const Eigen:
 
 /// Flooding from the seeds in index order; a vertex joins the first ROI that reaches it.
 /// Two adjacent expanding vertices always end in the same ROI, so only non-expanding border
-/// vertices of a ROI depend on the visiting order (which is fixed).
+/// vertices of a ROI depend on the visiting order (which is fixed). ROIs of fewer than 3
+/// vertices cannot drive a rigid fit and are counted but not listed.
 std::vector<RoiCandidate> flood(const detail::OneRings& rings, const std::vector<char>& is_seed,
-                                const std::vector<char>& expands, const Eigen::VectorXd& area) {
+                                const std::vector<char>& expands, const Eigen::VectorXd& area, int& n_small) {
   const int n = rings.n_vertices();
   std::vector<int> owner(static_cast<size_t>(n), -1);
-  std::vector<RoiCandidate> candidates;
   std::vector<int> queue;
+  queue.reserve(static_cast<size_t>(n));
+  std::vector<int> sizes;
+  std::vector<double> areas;
   for (int seed = 0; seed < n; ++seed) {
     if (!is_seed[static_cast<size_t>(seed)] || owner[static_cast<size_t>(seed)] >= 0) continue;
-    const int id = static_cast<int>(candidates.size());
+    const int id = static_cast<int>(sizes.size());
     queue.assign(1, seed);
     owner[static_cast<size_t>(seed)] = id;
     for (size_t head = 0; head < queue.size(); ++head) {
@@ -83,14 +86,31 @@ std::vector<RoiCandidate> flood(const detail::OneRings& rings, const std::vector
         queue.push_back(w);
       }
     }
-    RoiCandidate candidate;
-    candidate.vertices = queue;
-    std::sort(candidate.vertices.begin(), candidate.vertices.end());
-    for (int v : candidate.vertices) candidate.area += area(v);
-    candidates.push_back(std::move(candidate));
+    sizes.push_back(static_cast<int>(queue.size()));
+    double sum = 0.0;  // in BFS order, which is fixed: deterministic
+    for (int v : queue) sum += area(v);
+    areas.push_back(sum);
   }
-  std::stable_sort(candidates.begin(), candidates.end(),
-                   [](const RoiCandidate& a, const RoiCandidate& b) { return a.area > b.area; });
+  // Order by decreasing area (ties: earlier seed first), then gather the vertex lists in one
+  // pass over the owners.
+  std::vector<int> order;
+  for (int id = 0; id < static_cast<int>(sizes.size()); ++id)
+    if (sizes[static_cast<size_t>(id)] >= 3) order.push_back(id);
+  n_small = static_cast<int>(sizes.size() - order.size());
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return areas[static_cast<size_t>(a)] > areas[static_cast<size_t>(b)]; });
+  std::vector<int> rank(sizes.size(), -1);
+  std::vector<RoiCandidate> candidates(order.size());
+  for (size_t r = 0; r < order.size(); ++r) {
+    rank[static_cast<size_t>(order[r])] = static_cast<int>(r);
+    candidates[r].area = areas[static_cast<size_t>(order[r])];
+    candidates[r].vertices.reserve(static_cast<size_t>(sizes[static_cast<size_t>(order[r])]));
+  }
+  for (int v = 0; v < n; ++v) {
+    const int id = owner[static_cast<size_t>(v)];
+    if (id >= 0 && rank[static_cast<size_t>(id)] >= 0)
+      candidates[static_cast<size_t>(rank[static_cast<size_t>(id)])].vertices.push_back(v);
+  }
   return candidates;
 }
 
@@ -118,7 +138,7 @@ RoiCandidates roi_candidates(const OneRings& rings, const GaussianCurvature& sou
       ++result.n_seeds;
     }
   const auto expands = expanding_vertices(rings, result.deviation, result.sigma);
-  result.candidates = flood(rings, is_seed, expands, result.area);
+  result.candidates = flood(rings, is_seed, expands, result.area, result.n_small_candidates);
   return result;
 }
 

@@ -47,8 +47,10 @@ struct RoiCandidates {
   double epsilon = 0.0;        ///< seed tolerance used (Eq. A.1)
   int n_seeds = 0;             ///< #V_kappa
   double total_area = 0.0;     ///< sum of `area` (the source's surface area)
-  /// Disjoint candidate ROIs, largest area first (ties: smallest first vertex first).
+  /// Disjoint candidate ROIs of at least 3 vertices, largest area first (ties: the one whose
+  /// seed comes first).
   std::vector<RoiCandidate> candidates;
+  int n_small_candidates = 0;  ///< ROIs of 1 or 2 vertices (too small for a rigid fit), not listed
 };
 
 /// Finds the candidate ROIs of two poses with identical connectivity (source.F == target.F).

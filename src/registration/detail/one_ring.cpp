@@ -46,7 +46,9 @@ OneRings build_one_rings(const TriMesh& mesh) {
         for (int k = 0; k < 3; ++k)
           if (mesh.F(f, k) != v) out[n++] = mesh.F(f, k);
       }
-      std::sort(out, out + n);
+      // Insertion sort: rows are short (about 12 entries), where it beats std::sort.
+      for (int i = 1; i < n; ++i)
+        for (int j = i; j > 0 && out[j - 1] > out[j]; --j) std::swap(out[j - 1], out[j]);
       int n_distinct = 0;
       for (int i = 0; i < n;) {
         int j = i;
