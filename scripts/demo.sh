@@ -1,8 +1,40 @@
 #!/usr/bin/env bash
-# The demo: runs the main jobs on the models bundled in data/ and prints a summary.
-set -euo pipefail
+# The demo: runs the main jobs on the model bundled in data/ and prints a short summary.
+# Usage: scripts/demo.sh [POLYSKEL_BINARY] [OUTPUT_DIR]
+set -uo pipefail
 bin=${1:-build/bin/polyskel}
 out=${2:-out/demo}
+model=data/spot.obj
 mkdir -p "$out"
-echo "== polyskel demo (outputs in $out)"
-"$bin" info data/fandisk_like.obj 2>/dev/null || true
+echo "== polyskel demo on $model (outputs in $out/)"
+"$bin" info "$model"
+status=0
+
+echo "== PolyCube labelling and PolyCube (PolyCut, thesis ch. 2)"
+"$bin" polycube "$model" -o "$out/polycube" --stage polycube || status=$?
+ls "$out/polycube" 2>/dev/null | sed 's/^/   /'
+
+if "$bin" skeleton --help >/dev/null 2>&1; then
+  echo "== Curve-skeleton (perception-based, thesis ch. 5)"
+  "$bin" skeleton "$model" -o "$out/skeleton.skel" || status=$?
+fi
+
+if "$bin" register --help >/dev/null 2>&1; then
+  echo "== Pose registration (thesis appendix A): spot against a rigidly moved copy of itself"
+  python3 - "$model" "$out/spot_moved.obj" <<'PY' || true
+import math, sys
+src, dst = sys.argv[1], sys.argv[2]
+c, s = math.cos(0.7), math.sin(0.7)
+with open(src) as fin, open(dst, "w") as fout:
+    for line in fin:
+        if line.startswith("v "):
+            x, y, z = map(float, line.split()[1:4])
+            fout.write("v %.17g %.17g %.17g\n" % (c * x - s * y + 0.3, s * x + c * y - 0.2, z + 0.5))
+        elif line.startswith("f "):
+            fout.write(line)
+PY
+  [ -f "$out/spot_moved.obj" ] && { "$bin" register "$model" "$out/spot_moved.obj" -o "$out/spot_aligned.obj" || status=$?; }
+fi
+echo "== demo finished (status $status); outputs:"
+find "$out" -maxdepth 2 -type f | sort | sed 's/^/   /'
+exit $status

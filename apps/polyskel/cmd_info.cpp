@@ -59,8 +59,7 @@ void register_info(CLI::App& app, const GlobalOptions& /*global*/) {
   auto* command = app.add_subcommand("info", "print the topology report of a mesh");
   auto path = std::make_shared<std::string>();
   auto as_json = std::make_shared<bool>(false);
-  command->add_option("MESH", *path, "mesh file (.obj .off .ply .stl .xyz)")->required()
-      ->check(CLI::ExistingFile);
+  command->add_option("MESH", *path, "mesh file (.obj .off .ply .stl .xyz)")->required();
   command->add_flag("--json", *as_json, "machine-readable report on stdout");
   set_command_body(command, [=] {
     const TriMesh mesh = read_input_mesh(*path, /*allow_points=*/true);

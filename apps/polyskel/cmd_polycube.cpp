@@ -1,7 +1,196 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Placeholder: the 'polycube' subcommand is not registered until its module lands.
+// polyskel polycube MESH -o DIR [--stage labeling|polycube|hex]: PolyCut (thesis ch. 2).
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <map>
+
 #include "command.h"
+#include "polyskel/core/atomic_file.h"
+#include "polyskel/core/error.h"
+#include "polyskel/core/log.h"
+#include "polyskel/io/labels_io.h"
+#include "polyskel/io/volume_io.h"
+#include "polyskel/io/write_mesh.h"
+#include "polyskel/polycut/polycube_volume.h"
+#include "polyskel/polycut/polycut_labeling.h"
 
 namespace polyskel::cli {
-void register_polycube(CLI::App& /*app*/, const GlobalOptions& /*global*/) {}
+
+namespace fs = std::filesystem;
+
+nlohmann::json labeling_summary_json(const polycut::LabelingSummary& s);
+
+namespace {
+
+struct PolycubeArguments {
+  std::string input;
+  std::string output_dir;
+  std::string stage = "labeling";
+  std::string labeling_file;
+  std::string strategy = "auto";
+  bool as_json = false;
+  polycut::PolycubeLabelingOptions options;
+};
+
+io::FaceColors label_colors(const polycut::Labeling& labels) {
+  io::FaceColors colors(labels.size(), 3);
+  for (Eigen::Index f = 0; f < labels.size(); ++f) {
+    const auto c = polycut::label_color(labels(f));
+    colors.row(f) << c[0], c[1], c[2];
+  }
+  return colors;
+}
+
+nlohmann::json times_json(const StageTimes& times) {
+  nlohmann::json json = nlohmann::json::object();
+  for (const auto& [stage, seconds] : times) json[stage] = json.value(stage, 0.0) + seconds;
+  return json;
+}
+
+nlohmann::json parameters_json(const PolycubeArguments& a) {
+  const auto& o = a.options;
+  return {{"compactness", o.graph_cut.compactness},
+          {"fidelity_sigma", o.graph_cut.fidelity_sigma},
+          {"compactness_sigma", o.graph_cut.compactness_sigma},
+          {"area_weighted", o.graph_cut.area_weighted},
+          {"turning_points_unary_sigma", o.hill_climbing.turning_points.unary_sigma},
+          {"turning_points_binary_sigma", o.hill_climbing.turning_points.binary_sigma},
+          {"turning_points_coarse_fraction", o.hill_climbing.turning_points.coarse_fraction},
+          {"bias_delta", o.hill_climbing.bias_delta},
+          {"bias_radius_rel", o.hill_climbing.bias_radius_rel},
+          {"strategy", a.strategy},
+          {"max_iterations", o.hill_climbing.max_iterations},
+          {"max_seconds", o.hill_climbing.max_seconds},
+          {"refine_when_needed", o.refine_when_needed}};
+}
+
+int run_polycube(PolycubeArguments& a) {
+  static const std::map<std::string, polycut::HillClimbingStrategy> kStrategies = {
+      {"fast", polycut::HillClimbingStrategy::Fast},
+      {"restart", polycut::HillClimbingStrategy::Restart},
+      {"auto", polycut::HillClimbingStrategy::Auto}};
+  a.options.hill_climbing.strategy = kStrategies.at(a.strategy);
+  const TriMesh mesh = read_input_mesh(a.input);
+  Timer total;
+  polycut::PolycubeLabelingResult result;
+  if (a.labeling_file.empty()) {
+    result = polycut::compute_polycube_labeling(mesh, a.options, progress_callback());
+  } else {
+    const auto labels = io::read_labels(a.labeling_file, mesh.n_faces());
+    result = polycut::refine_polycube_labeling(mesh, labels, a.options, progress_callback());
+  }
+
+  nlohmann::json report;
+  report["input"] = a.input;
+  report["triangles_input"] = mesh.n_faces();
+  report["triangles"] = result.surface.n_faces();
+  report["refinements"] = result.n_refinements;
+  report["surface"] = result.n_refinements > 0 ? "surface.obj" : a.input;
+  report["flipped_orientation"] = result.flipped_orientation;
+  report["status"] = result.status;
+  report["converged"] = result.converged;
+  report["initial"] = labeling_summary_json(result.initial);
+  report["final"] = labeling_summary_json(result.final);
+  report["hill_climbing"] = {{"iterations", result.hill_climbing.iterations},
+                             {"frozen_charts", result.hill_climbing.n_frozen_charts},
+                             {"restarts", result.hill_climbing.n_restarts},
+                             {"used_restart_strategy", result.hill_climbing.used_restart},
+                             {"stop_reason", result.hill_climbing.stop_reason}};
+  report["validity_repair"] = {{"rounds", result.repair.rounds},
+                               {"corners_split", result.repair.corners_split},
+                               {"charts_merged", result.repair.charts_merged}};
+  report["parameters"] = parameters_json(a);
+  StageTimes times = result.stage_seconds;
+
+  std::optional<polycut::PolycubeVolumeResult> volume;
+  if (a.stage != "labeling" && result.converged) {
+    volume = polycut::run_polycube_volume(result.surface, result.labels, {}, progress_callback());
+    times.insert(times.end(), volume->times.begin(), volume->times.end());
+    report["polycube"] = {{"charts", volume->n_charts},
+                          {"corners", volume->n_corners},
+                          {"edges", volume->n_polycube_edges},
+                          {"degenerate_edges", volume->n_degenerate_polycube_edges},
+                          {"planarity_residual_rel", volume->planarity_residual_rel},
+                          {"inverted_tets", volume->n_inverted_tets},
+                          {"flipped_triangles", volume->n_flipped_faces},
+                          {"tets", volume->tets.T.rows()}};
+    if (a.stage == "hex") report["hex"] = {{"status", "not implemented yet: stops after the PolyCube"}};
+  }
+  report["seconds"] = times_json(times);
+  report["seconds"]["total"] = total.seconds();
+
+  // Everything is computed: only now touch the output folder.
+  const fs::path dir = a.output_dir;
+  ensure_output_folder(dir);
+  io::write_labels(dir / "labeling.txt", result.labels);
+  io::write_ply(dir / "labeling.ply", result.surface, label_colors(result.labels));
+  if (result.n_refinements > 0) io::write_obj(dir / "surface.obj", result.surface);
+  if (volume) {
+    io::write_obj(dir / "polycube.obj", volume->polycube);
+    io::write_medit(dir / "polycube_tets.mesh", volume->polycube_tets);
+  }
+  write_text_atomically(dir / "report.json", report.dump(2) + "\n");
+
+  const auto& f = result.final;
+  std::string text = fmt::format(
+      "{}: {} ({} triangles{})\n  charts {}  corners {}  boundaries {}  turning points {} -> {}  "
+      "fidelity {:.1f} deg mean, {:.1f} max\n  hill climbing {} iterations, {} charts frozen; {:.2f} s\n  "
+      "wrote {}\n",
+      a.input, result.status, result.surface.n_faces(),
+      result.n_refinements > 0 ? fmt::format(", refined {}x", result.n_refinements) : "", f.n_charts,
+      f.n_corners, f.n_boundaries, result.initial.n_turning_points, f.n_turning_points, f.fidelity_mean_deg,
+      f.fidelity_max_deg, result.hill_climbing.iterations, result.hill_climbing.n_frozen_charts,
+      total.seconds(), (dir / "report.json").string());
+  print_report(a.as_json, report, text);
+  if (!result.converged) {
+    logger().warn("{}", result.status);
+    return 3;
+  }
+  return 0;
+}
+
+}  // namespace
+
+nlohmann::json labeling_summary_json(const polycut::LabelingSummary& s) {
+  return {{"valid", s.valid},
+          {"charts", s.n_charts},
+          {"corners", s.n_corners},
+          {"boundaries", s.n_boundaries},
+          {"turning_points", s.n_turning_points},
+          {"turning_points_coarse", s.n_turning_points_persistence},
+          {"turning_points_strict", s.n_turning_points_strict},
+          {"opposite_edge_adjacencies", s.n_opposite_edge_adjacencies},
+          {"opposite_vertex_adjacencies", s.n_opposite_vertex_adjacencies},
+          {"charts_with_fewer_than_4_neighbours", s.n_charts_with_few_neighbours},
+          {"corners_with_valence_not_3", s.n_corners_bad_valence},
+          {"fidelity_mean_deg", s.fidelity_mean_deg},
+          {"fidelity_max_deg", s.fidelity_max_deg}};
+}
+
+void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
+  auto* command = app.add_subcommand("polycube", "PolyCut: a valid, all-monotone PolyCube labelling (thesis ch. 2)");
+  auto a = std::make_shared<PolycubeArguments>();
+  auto& hc = a->options.hill_climbing;
+  command->add_option("MESH", a->input, "closed manifold triangle mesh (.obj .off .ply .stl)")->required();
+  command->add_option("-o,--output", a->output_dir, "output folder (labeling.txt, labeling.ply, report.json)")->required();
+  command->add_option("--stage", a->stage, "stop after: labeling, polycube, hex")
+      ->check(CLI::IsMember({"labeling", "polycube", "hex"}))->capture_default_str();
+  command->add_option("--compactness,-c", a->options.graph_cut.compactness, "c of Eq. 2.1 (more: fewer charts)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  command->add_option("--strategy", a->strategy, "hill-climbing communication: fast, restart, auto")
+      ->check(CLI::IsMember({"fast", "restart", "auto"}))->capture_default_str();
+  command->add_option("--labeling", a->labeling_file, "start from this labelling (one label per triangle)");
+  command->add_option("--bias-delta", hc.bias_delta, "hill-climbing bias per step (delta, §2.4.2)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  command->add_option("--max-iterations", hc.max_iterations, "hill-climbing iteration cap")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  command->add_option("--max-seconds", hc.max_seconds, "hill-climbing time cap")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  command->add_flag("!--no-refine", a->options.refine_when_needed, "never refine a mesh too coarse to label");
+  command->add_flag("--json", a->as_json, "print the report as JSON on stdout");
+  set_command_body(command, [a] { return run_polycube(*a); });
+}
+
 }  // namespace polyskel::cli

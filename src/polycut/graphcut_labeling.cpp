@@ -89,15 +89,52 @@ LabelingEnergy PolycubeEnergy::make(const Eigen::Matrix<double, Eigen::Dynamic, 
 
 double PolycubeEnergy::evaluate(const Labeling& labels) const { return make().evaluate(labels); }
 
+namespace {
+
+/// The closest-axis labelling made feasible: faces in conflict with a neighbour (opposite
+/// labels across an edge or a vertex, on thin features) take, in face order, the best label
+/// compatible with all their neighbours. Returns false when conflicts remain.
+bool make_feasible(const LabelingEnergy& energy, Labeling& labels) {
+  const auto& [offsets, index] = *energy.incidence;
+  const auto& pairs = *energy.pairs;
+  for (int pass = 0; pass < 10; ++pass) {
+    bool conflicts = false;
+    for (int f = 0; f < energy.n_nodes(); ++f) {
+      std::uint8_t blocked = 0;
+      bool in_conflict = false;
+      for (int k = offsets[static_cast<size_t>(f)]; k < offsets[static_cast<size_t>(f) + 1]; ++k) {
+        const auto& pq = pairs[static_cast<size_t>(index[static_cast<size_t>(k)])];
+        const int neighbour_label = labels(pq[0] == f ? pq[1] : pq[0]);
+        blocked |= static_cast<std::uint8_t>(1u << opposite_label(neighbour_label));
+        in_conflict |= are_opposite(labels(f), neighbour_label);
+      }
+      if (!in_conflict) continue;
+      int best = -1;
+      for (int l = 0; l < kNumLabels; ++l)
+        if (!(blocked >> l & 1) && (best < 0 || energy.unary(f, l) < energy.unary(f, best))) best = l;
+      if (best >= 0) labels(f) = best;
+      conflicts = true;
+    }
+    if (!conflicts) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 Labeling compute_graphcut_labeling(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency,
                                    const GraphCutLabelingOptions& options) {
   const PolycubeEnergy problem(mesh, adjacency, options);
   const LabelingEnergy energy = problem.make();
-  // A single label everywhere is feasible; start from the one that fits best.
-  Eigen::Matrix<double, 1, 6> totals = energy.unary.colwise().sum();
-  Eigen::Index best = 0;
-  totals.minCoeff(&best);
-  Labeling labels = Labeling::Constant(mesh.n_faces(), static_cast<int>(best));
+  // Expansion needs a feasible start: the closest-axis labelling repaired, or else a single
+  // label everywhere (always feasible), the one that fits best.
+  Labeling labels = compute_closest_axis_labeling(mesh);
+  if (!make_feasible(energy, labels)) {
+    Eigen::Matrix<double, 1, 6> totals = energy.unary.colwise().sum();
+    Eigen::Index best = 0;
+    totals.minCoeff(&best);
+    labels = Labeling::Constant(mesh.n_faces(), static_cast<int>(best));
+  }
   minimize_by_alpha_expansion(energy, labels, {}, options.expansion);
   return labels;
 }

@@ -29,6 +29,8 @@ namespace {
 constexpr std::array<int, 6> kBranchAxis = {0, 0, 1, 1, 2, 2};
 constexpr std::array<double, 6> kBranchSign = {+1.0, -1.0, +1.0, -1.0, +1.0, -1.0};
 constexpr int kNumBranches = 6;
+/// Vertex rings around a newly frozen chart copied with it into the other branches.
+constexpr int kSurroundingRings = 3;
 
 struct Branch {
   Labeling labels;
@@ -139,10 +141,9 @@ class HillClimber {
       for (int v : m.turning_vertices) {
         near.clear();
         locator_.faces_near(mesh_.vertex(v), radius_, near);
-        for (int f : near) {
-          branch.bias(f, 2 * axis) += delta;
-          branch.bias(f, 2 * axis + 1) += delta;
-        }
+        for (int f : near)
+          for (int l : {2 * axis, 2 * axis + 1})
+            branch.bias(f, l) = std::clamp(branch.bias(f, l) + delta, -options_.max_bias, options_.max_bias);
         near.clear();
         locator_.faces_near(mesh_.vertex(v), 2.0 * radius_, near);
         for (int f : near)
@@ -198,11 +199,14 @@ class HillClimber {
     return true;
   }
 
-  /// Copies the frozen charts into a branch and re-cuts the faces that now break a mask.
-  void impose_frozen(Branch& branch, const Labeling& source) const {
+  /// Copies the frozen charts into a branch, with the labels their source branch had around
+  /// them (so their neighbours stay whole charts, not slivers squeezed in by the ring
+  /// constraint), and re-cuts the faces that still break a mask.
+  void impose_frozen(Branch& branch, const Labeling& source, const std::vector<int>& surroundings) const {
+    for (int f : surroundings) branch.labels(f) = source(f);
     std::vector<int> broken;
     for (int f = 0; f < mesh_.n_faces(); ++f) {
-      if (frozen_[static_cast<size_t>(f)]) branch.labels(f) = source(f);
+      if (frozen_[static_cast<size_t>(f)]) branch.labels(f) = allowed_label(f);
       if (!(allowed_[static_cast<size_t>(f)] >> branch.labels(f) & 1)) broken.push_back(f);
     }
     if (!broken.empty()) {
@@ -217,21 +221,25 @@ class HillClimber {
   /// Fast strategy: freeze every new good chart of every branch (in branch order) everywhere.
   int freeze_good_charts(std::vector<Branch>& branches) {
     int n_frozen = 0;
-    Labeling frozen_labels = branches[0].labels;
+    Labeling source = branches[0].labels;
+    std::vector<int> new_faces;
     for (const auto& branch : branches)
       for (int c = 0; c < branch.analysis.n_charts(); ++c) {
         const auto& faces = branch.analysis.chart_faces[static_cast<size_t>(c)];
         if (frozen_[static_cast<size_t>(faces.front())] || !chart_is_good(branch, c)) continue;
-        if (freeze(branch, c)) {
-          ++n_frozen;
-          for (int f : faces) frozen_labels(f) = branch.labels(f);
-        }
+        if (!freeze(branch, c)) continue;
+        ++n_frozen;
+        // The chart and its surroundings as this branch has them.
+        for (int f : grow_face_region(mesh_, adjacency_, faces, kSurroundingRings))
+          if (!frozen_[static_cast<size_t>(f)] || std::binary_search(faces.begin(), faces.end(), f)) {
+            source(f) = branch.labels(f);
+            new_faces.push_back(f);
+          }
       }
-    if (n_frozen > 0)
-      for (int f = 0; f < mesh_.n_faces(); ++f)
-        if (frozen_[static_cast<size_t>(f)]) frozen_labels(f) = allowed_label(f);
-    if (n_frozen > 0)
-      tbb::parallel_for(0, kNumBranches, [&](int b) { impose_frozen(branches[static_cast<size_t>(b)], frozen_labels); });
+    if (n_frozen == 0) return 0;
+    std::sort(new_faces.begin(), new_faces.end());
+    new_faces.erase(std::unique(new_faces.begin(), new_faces.end()), new_faces.end());
+    tbb::parallel_for(0, kNumBranches, [&](int b) { impose_frozen(branches[static_cast<size_t>(b)], source, new_faces); });
     return n_frozen;
   }
 

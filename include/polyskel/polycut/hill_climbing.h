@@ -42,6 +42,10 @@ struct HillClimbingOptions {
   double bias_growth = 1.0;
   int bias_growth_interval = 3;
   double max_bias_scale = 64.0;
+  /// Beyond the thesis: the accumulated bias of a face is clamped to [-max_bias, max_bias],
+  /// the range of the fidelity term itself, so that a turning point that resists does not
+  /// end up drowning the compactness term (which would shatter the region into slivers).
+  double max_bias = 1.0;
   TurningPointOptions turning_points;  ///< monotonicity detector
 };
 

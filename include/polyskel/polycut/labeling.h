@@ -35,4 +35,11 @@ inline const char* label_name(int label) {
   return kNames[static_cast<size_t>(label)];
 }
 
+/// The six classic PolyCube colours (RGB): X red, Y green, Z blue; negative directions lighter.
+inline std::array<unsigned char, 3> label_color(int label) {
+  static constexpr std::array<std::array<unsigned char, 3>, kNumLabels> kColors = {{
+      {{214, 48, 49}}, {{250, 160, 150}}, {{39, 160, 70}}, {{160, 225, 150}}, {{45, 90, 220}}, {{155, 180, 255}}}};
+  return kColors[static_cast<size_t>(label)];
+}
+
 }  // namespace polyskel::polycut
