@@ -101,6 +101,7 @@ struct Targets {
   RasterBuffers* buffers = nullptr;
   bool coverage = false, layers = false, depth = false;
   int width = 0;
+  std::vector<std::vector<float>>* fragments = nullptr;  // all depths per pixel
 };
 
 void scan_triangle(const SetupTriangle& t, int face, int row_begin, int row_end, const Targets& out) {
@@ -130,6 +131,11 @@ void scan_triangle(const SetupTriangle& t, int face, int row_begin, int row_end,
       if (out.coverage) buf.coverage.pixels[i] = 1;
       if (out.layers && buf.layers.pixels[i] < std::numeric_limits<std::uint16_t>::max())
         ++buf.layers.pixels[i];
+      if (out.fragments) {
+        const double d = (static_cast<double>(w0) * t.a.depth + static_cast<double>(w1) * t.b.depth +
+                          static_cast<double>(w2) * t.c.depth) * inv_area;
+        (*out.fragments)[i].push_back(static_cast<float>(d));
+      }
       if (out.depth) {
         const double d = (static_cast<double>(w0) * t.a.depth + static_cast<double>(w1) * t.b.depth +
                           static_cast<double>(w2) * t.c.depth) * inv_area;
@@ -156,20 +162,8 @@ void check_inputs(const TriMesh& mesh, const OrthoCamera& camera) {
   }
 }
 
-}  // namespace
-
-RasterBuffers rasterize(const TriMesh& mesh, const OrthoCamera& camera, const RasterOptions& options) {
-  check_inputs(mesh, camera);
+void rasterize_into(const TriMesh& mesh, const OrthoCamera& camera, const Targets& targets) {
   const int w = camera.width, h = camera.height;
-  RasterBuffers buffers;
-  Targets targets{&buffers, options.coverage, options.layer_count, options.depth, w};
-  if (options.coverage) buffers.coverage = MaskImage(w, h, 0);
-  if (options.layer_count) buffers.layers = LayerImage(w, h, 0);
-  if (options.depth) {
-    buffers.depth = FloatImage(w, h, std::numeric_limits<float>::infinity());
-    buffers.face = IndexImage(w, h, -1);
-  }
-  if (mesh.n_faces() == 0 || !(options.coverage || options.layer_count || options.depth)) return buffers;
 
   const std::vector<ProjectedVertex> pv = project_vertices(mesh, camera);
   const int n_faces = mesh.n_faces();
@@ -210,7 +204,36 @@ RasterBuffers rasterize(const TriMesh& mesh, const OrthoCamera& camera, const Ra
       }
     }
   });
+}
+
+}  // namespace
+
+RasterBuffers rasterize(const TriMesh& mesh, const OrthoCamera& camera, const RasterOptions& options) {
+  check_inputs(mesh, camera);
+  const int w = camera.width, h = camera.height;
+  RasterBuffers buffers;
+  Targets targets{&buffers, options.coverage, options.layer_count, options.depth, w, nullptr};
+  if (options.coverage) buffers.coverage = MaskImage(w, h, 0);
+  if (options.layer_count) buffers.layers = LayerImage(w, h, 0);
+  if (options.depth) {
+    buffers.depth = FloatImage(w, h, std::numeric_limits<float>::infinity());
+    buffers.face = IndexImage(w, h, -1);
+  }
+  if (mesh.n_faces() == 0 || !(options.coverage || options.layer_count || options.depth)) return buffers;
+  rasterize_into(mesh, camera, targets);
   return buffers;
+}
+
+std::vector<std::vector<float>> render_depth_layers(const TriMesh& mesh, const OrthoCamera& camera) {
+  check_inputs(mesh, camera);
+  std::vector<std::vector<float>> fragments(static_cast<std::size_t>(camera.width) * camera.height);
+  RasterBuffers unused;
+  Targets targets{&unused, false, false, false, camera.width, &fragments};
+  if (mesh.n_faces() > 0) rasterize_into(mesh, camera, targets);
+  // Each pixel's list was filled by one band in face order; sorting makes it order-free anyway.
+  tbb::parallel_for(std::size_t{0}, fragments.size(),
+                    [&](std::size_t i) { std::sort(fragments[i].begin(), fragments[i].end()); });
+  return fragments;
 }
 
 MaskImage render_silhouette(const TriMesh& mesh, const OrthoCamera& camera) {

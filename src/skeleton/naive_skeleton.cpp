@@ -13,6 +13,7 @@
 #include "detail/voxel_topology.h"
 #include "polyskel/core/error.h"
 #include "polyskel/core/log.h"
+#include "polyskel/geometry/topology_report.h"
 #include "polyskel/render/camera.h"
 #include "polyskel/render/point_splatting.h"
 #include "polyskel/render/rasterizer.h"
@@ -136,6 +137,11 @@ class PartSkeletonizer {
     local_.V = (part.V.rowwise() - frame_.origin.transpose()) * frame_.axes;
     local_.F = part.F;
     points_ = part.n_faces() == 0;
+    if (!points_) {
+      // A closed manifold part tells its number of tunnels exactly; otherwise the hull's is used.
+      const geometry::TopologyReport topo = geometry::compute_topology_report(part);
+      if (topo.closed && topo.edge_manifold && topo.vertex_manifold) genus_ = topo.genus;
+    }
     if (points_) spacing_ = o.point_silhouette.spacing ? *o.point_silhouette.spacing
                                                        : render::estimate_point_spacing(local_.V);
     const double radius = local_.V.rowwise().norm().maxCoeff();
@@ -168,6 +174,15 @@ class PartSkeletonizer {
     add_time("voting", t.seconds());
     t.reset();
     carve_visual_hull(pairs, grid);
+    if (!points_) {
+      // The solid must not split the hull (a part thinner than the grid can vanish from it):
+      // then the visual hull alone is used, as in the thesis.
+      detail::VoxelGrid carved = grid;
+      carve_outside_solid(carved);
+      if (detail::hull_components(carved) <= detail::hull_components(grid)) grid = std::move(carved);
+      else logger().debug("naive skeleton: the solid splits the visual hull; using the hull alone");
+    }
+    count_voxels(grid);
     add_time("visual_hull", t.seconds());
     report_progress(progress, "skeleton", 0.7);
     detail::TopologyCounts counts;
@@ -176,6 +191,7 @@ class PartSkeletonizer {
     params.zone_scale = o_.zone_scale;
     params.min_views = o_.min_views;
     params.loops = o_.recover_loops;
+    params.max_loops = genus_;
     SkeletonGraph g = detail::voxel_skeleton(grid, params, counts, topo_times);
     for (const auto& [name, s] : topo_times) add_time(name, s);
     stats_.tree_nodes += counts.tree_nodes;
@@ -338,10 +354,66 @@ class PartSkeletonizer {
           if (!inside) g.votes[static_cast<std::size_t>(i)] = g.views[static_cast<std::size_t>(i)] = 0;
         }
     });
+  }
+
+  void count_voxels(const detail::VoxelGrid& g) const {
     for (std::size_t i = 0; i < g.size(); ++i) {
       stats_.hull_voxels += g.hull[i];
       stats_.voted_voxels += g.votes[i] > 0 ? 1 : 0;
     }
+  }
+
+  // Where the surface is closed, a voxel centre is inside the solid when an odd number of
+  // surface layers lies in front of it along the grid's z columns (parity). Columns with an odd
+  // number of layers cross an open surface and are left to the visual hull alone.
+  void carve_outside_solid(detail::VoxelGrid& g) const {
+    const Vec3 center = g.origin + 0.5 * g.h * Vec3(g.nx, g.ny, g.nz);
+    OrthoCamera cam = render::from_frame(Vec3(1, 0, 0), Vec3(0, 1, 0), center, g.h, g.nx, g.ny);
+    const auto layers = render::render_depth_layers(local_, cam);
+    std::vector<std::uint8_t> solid(g.size(), 1), surface(g.size(), 0);
+    tbb::parallel_for(0, g.ny, [&](int row) {
+      for (int x = 0; x < g.nx; ++x) {
+        const auto& depths = layers[static_cast<std::size_t>(row) * g.nx + x];
+        if (depths.size() % 2 == 1) continue;
+        // Image row 0 is the top (largest y): voxel y index = ny - 1 - row.
+        const int y = g.ny - 1 - row;
+        for (int z = 0; z < g.nz; ++z) {
+          const std::int64_t i = g.index(x, y, z);
+          const double depth = cam.depth(g.center(i));
+          const auto in_front = std::lower_bound(depths.begin(), depths.end(), static_cast<float>(depth)) - depths.begin();
+          if (in_front % 2 == 0) solid[static_cast<std::size_t>(i)] = 0;
+        }
+        for (const float d : depths) {
+          const std::int64_t i = g.locate(cam.unproject(x + 0.5, row + 0.5, d));
+          if (i >= 0) surface[static_cast<std::size_t>(i)] = 1;
+        }
+      }
+    });
+    // A part thinner than a voxel contains no voxel centre: there, the voxels its surface passes
+    // through (with no solid voxel around) stand for it, so that it stays connected.
+    tbb::parallel_for(0, g.nz, [&](int z) {
+      for (int y = 0; y < g.ny; ++y)
+        for (int x = 0; x < g.nx; ++x) {
+          const auto i = static_cast<std::size_t>(g.index(x, y, z));
+          if (!g.hull[i]) continue;
+          bool keep = solid[i] != 0;
+          if (!keep && surface[i]) {
+            bool solid_near = false;
+            for (int dz = -1; dz <= 1 && !solid_near; ++dz)
+              for (int dy = -1; dy <= 1 && !solid_near; ++dy)
+                for (int dx = -1; dx <= 1 && !solid_near; ++dx) {
+                  const int a = x + dx, b = y + dy, c = z + dz;
+                  solid_near = a >= 0 && b >= 0 && c >= 0 && a < g.nx && b < g.ny && c < g.nz &&
+                               solid[static_cast<std::size_t>(g.index(a, b, c))];
+                }
+            keep = !solid_near;
+          }
+          if (!keep) {
+            g.hull[i] = 0;
+            g.votes[i] = g.views[i] = 0;
+          }
+        }
+    });
   }
 
   const NaiveSkeletonOptions& o_;
@@ -353,6 +425,7 @@ class PartSkeletonizer {
   bool points_ = false;
   double spacing_ = 0.0;
   int image_size_ = 0;
+  int genus_ = -1;
 };
 
 void check_shape(const TriMesh& shape) {

@@ -105,21 +105,25 @@ void for_each_neighbour(const VoxelGrid& g, std::int64_t i, F&& f) {
 
 // Consistent voxels: voted by at least `min_views` stereo pairs and part of a 26-connected
 // cluster of such voxels that could stand out on its own (extent larger than its zone of
-// influence, 2 * scale * max radius). Isolated clusters of spurious matches inside a thick part
-// fail this and are treated as unvoted, so they never end a branch.
+// influence, 2 * scale * median radius). Isolated clusters of spurious matches inside a thick
+// part fail this and are treated as unvoted, so they never end a branch. The largest cluster
+// is always kept.
 std::vector<std::uint8_t> consistent_voxels(const VoxelGrid& g, int min_views, double scale) {
   const std::size_t N = g.size();
   std::vector<std::uint8_t> strong(N, 0);
   for (std::size_t i = 0; i < N; ++i) strong[i] = g.hull[i] && g.views[i] >= min_views ? 1 : 0;
   std::vector<std::uint8_t> seen(N, 0);
-  std::vector<std::int64_t> cluster, stack;
+  std::vector<std::vector<std::int64_t>> weak_clusters;
+  std::vector<std::int64_t> stack;
+  std::size_t largest = 0;
+  std::vector<std::int64_t> largest_cluster;
   for (std::size_t s = 0; s < N; ++s) {
     if (!strong[s] || seen[s]) continue;
-    cluster.clear();
+    std::vector<std::int64_t> cluster;
     stack.assign(1, static_cast<std::int64_t>(s));
     seen[s] = 1;
     Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    double rmax = 0.0;
+    std::vector<double> radii;
     while (!stack.empty()) {
       const std::int64_t i = stack.back();
       stack.pop_back();
@@ -127,7 +131,7 @@ std::vector<std::uint8_t> consistent_voxels(const VoxelGrid& g, int min_views, d
       const Vec3 c = g.center(i);
       lo = lo.cwiseMin(c);
       hi = hi.cwiseMax(c);
-      rmax = std::max(rmax, static_cast<double>(g.radius[static_cast<std::size_t>(i)]));
+      radii.push_back(g.radius[static_cast<std::size_t>(i)]);
       for_each_neighbour(g, i, [&](std::int64_t j) {
         if (strong[static_cast<std::size_t>(j)] && !seen[static_cast<std::size_t>(j)]) {
           seen[static_cast<std::size_t>(j)] = 1;
@@ -135,9 +139,30 @@ std::vector<std::uint8_t> consistent_voxels(const VoxelGrid& g, int min_views, d
         }
       });
     }
+    std::nth_element(radii.begin(), radii.begin() + static_cast<std::ptrdiff_t>(radii.size() / 2), radii.end());
     const double extent = (hi - lo).norm() + g.h;
-    if (extent <= 2.0 * scale * rmax)
-      for (const std::int64_t i : cluster) strong[static_cast<std::size_t>(i)] = 0;
+    const bool stands_out = extent > 2.0 * scale * radii[radii.size() / 2];
+    if (cluster.size() > largest) {
+      if (!largest_cluster.empty()) weak_clusters.push_back(std::move(largest_cluster));
+      largest = cluster.size();
+      largest_cluster = std::move(cluster);
+    } else if (!stands_out) {
+      weak_clusters.push_back(std::move(cluster));
+    }
+    (void)stands_out;
+  }
+  // The previous largest clusters were queued unconditionally: re-test them.
+  for (const auto& cluster : weak_clusters) {
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    std::vector<double> radii;
+    for (const std::int64_t i : cluster) {
+      lo = lo.cwiseMin(g.center(i));
+      hi = hi.cwiseMax(g.center(i));
+      radii.push_back(g.radius[static_cast<std::size_t>(i)]);
+    }
+    std::nth_element(radii.begin(), radii.begin() + static_cast<std::ptrdiff_t>(radii.size() / 2), radii.end());
+    if ((hi - lo).norm() + g.h > 2.0 * scale * radii[radii.size() / 2]) continue;
+    for (const std::int64_t i : cluster) strong[static_cast<std::size_t>(i)] = 0;
   }
   return strong;
 }
@@ -501,6 +526,29 @@ int hull_first_betti(const VoxelGrid& g) {
   return static_cast<int>(b0 + b2 - chi);
 }
 
+int hull_components(const VoxelGrid& g) {
+  std::vector<std::uint8_t> seen(g.size(), 0);
+  std::vector<std::int64_t> stack;
+  int n = 0;
+  for (std::size_t s = 0; s < g.size(); ++s) {
+    if (!g.hull[s] || seen[s]) continue;
+    ++n;
+    seen[s] = 1;
+    stack.assign(1, static_cast<std::int64_t>(s));
+    while (!stack.empty()) {
+      const std::int64_t i = stack.back();
+      stack.pop_back();
+      for_each_neighbour(g, i, [&](std::int64_t j) {
+        if (g.hull[static_cast<std::size_t>(j)] && !seen[static_cast<std::size_t>(j)]) {
+          seen[static_cast<std::size_t>(j)] = 1;
+          stack.push_back(j);
+        }
+      });
+    }
+  }
+  return n;
+}
+
 SkeletonGraph voxel_skeleton(const VoxelGrid& grid, const TopologyParams& params, TopologyCounts& counts,
                              StageTimes& times) {
   Timer timer;
@@ -516,7 +564,8 @@ SkeletonGraph voxel_skeleton(const VoxelGrid& grid, const TopologyParams& params
   timer.reset();
   counts.pruned_branches += perceptual_core(w, zone_scale);
   counts.collapsed_branches += collapse_branches(w, zone_scale);
-  if (params.loops) counts.loops_closed += recover_loops(w, grid, forest, zone_scale, hull_first_betti(grid));
+  if (params.loops) counts.loops_closed += recover_loops(w, grid, forest, zone_scale,
+                                                         params.max_loops >= 0 ? params.max_loops : hull_first_betti(grid));
   times.emplace_back("topology", timer.seconds());
   return extract(w);
 }

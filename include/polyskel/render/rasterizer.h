@@ -20,6 +20,8 @@
 /// order-independent (OR, +1, depth minimum with ties to the lowest face index), so the output
 /// does not depend on the number of threads.
 
+#include <vector>
+
 #include "polyskel/core/types.h"
 #include "polyskel/render/camera.h"
 #include "polyskel/render/image.h"
@@ -52,5 +54,10 @@ MaskImage render_silhouette(const TriMesh& mesh, const OrthoCamera& camera);
 
 /// Per-pixel layer count Phi of the triangles (exact for closed meshes, see above).
 LayerImage render_layer_count(const TriMesh& mesh, const OrthoCamera& camera);
+
+/// Every surface crossing of every pixel's ray: the depths (see OrthoCamera::depth) of all
+/// triangles covering the pixel centre, sorted ascending (the depth-peeling generalisation of
+/// Phi: layers.size() == Phi). Useful for solid voxelisation by parity on closed meshes.
+std::vector<std::vector<float>> render_depth_layers(const TriMesh& mesh, const OrthoCamera& camera);
 
 }  // namespace polyskel::render

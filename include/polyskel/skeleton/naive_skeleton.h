@@ -44,8 +44,12 @@
 ///  - Loop candidates are the pairs of visual-hull voxels that are grid neighbours but not tree
 ///    neighbours (where the maximum spanning tree cut a cycle), mapped to the skeleton nodes
 ///    they were pruned or collapsed into. The ZI test is §5.1.4's; among the cuts that pass it,
-///    the longest cycles are closed first, and no more than the visual hull's number of tunnels
-///    (first Betti number of the voxelised hull, from its Euler characteristic).
+///    the longest cycles are closed first, and no more than the shape's number of tunnels: the
+///    genus of a closed manifold part, otherwise the first Betti number of the voxelised hull
+///    (from its Euler characteristic).
+///  - For triangle meshes, hull voxels more than a voxel away from the solid (parity of the
+///    surface crossings along the grid columns, where they are even) are dropped too: the visual
+///    hull's extra volume in concavities (§5.1.7) otherwise carries branches outside the shape.
 ///  - Visual-hull membership tolerates half a voxel diagonal (silhouettes dilated by that), so
 ///    features thinner than a voxel stay connected in the grid.
 ///  - Node positions are the mean of the points that voted their voxel (sub-voxel accuracy).

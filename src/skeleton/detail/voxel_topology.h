@@ -68,6 +68,7 @@ struct TopologyParams {
   double zone_scale = 1.0;
   int min_views = 2;
   bool loops = true;
+  int max_loops = -1;  ///< known number of tunnels (closed manifold input); -1: the hull's b1
 };
 
 /// ORG spanning forest of the hull voxels, weak-leaf pruning, perceptual core extraction,
@@ -79,5 +80,8 @@ SkeletonGraph voxel_skeleton(const VoxelGrid& grid, const TopologyParams& params
 /// First Betti number (independent tunnels) of the union of the hull voxels as closed cubes:
 /// b1 = b0 + b2 - chi, chi from the cubical complex, b0 its 26-components, b2 the cavities.
 int hull_first_betti(const VoxelGrid& grid);
+
+/// Number of 26-connected components of the hull voxels.
+int hull_components(const VoxelGrid& grid);
 
 }  // namespace polyskel::skeleton::detail

@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/skeleton/image_tools.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace polyskel::skeleton {
+namespace {
+
+using render::MaskImage;
+
+MaskImage rectangle(int w, int h, int x0, int y0, int x1, int y1) {
+  MaskImage m(w, h, 0);
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x) m(x, y) = 1;
+  return m;
+}
+
+TEST(DistanceTransform, exact_on_a_disc_and_a_rectangle) {
+  MaskImage disc(101, 101, 0);
+  for (int y = 0; y < 101; ++y)
+    for (int x = 0; x < 101; ++x) disc(x, y) = std::hypot(x - 50, y - 50) <= 40.0 ? 1 : 0;
+  const DistanceField f = distance_transform(disc);
+  for (int y = 0; y < 101; y += 5)
+    for (int x = 0; x < 101; x += 5) {
+      if (!disc(x, y)) {
+        EXPECT_EQ(f.distance(x, y), 0.0f);
+        continue;
+      }
+      // Distance to the nearest background pixel centre of a digital disc: within a pixel.
+      EXPECT_NEAR(f.distance(x, y), 40.5 - std::hypot(x - 50, y - 50), 1.0);
+      const int nx = f.nearest_x(x, y), ny = f.nearest_y(x, y);
+      EXPECT_NEAR(std::hypot(nx - x, ny - y), f.distance(x, y), 1e-4);
+    }
+  // A rectangle touching the image border: outside counts as background.
+  const DistanceField r = distance_transform(rectangle(20, 10, 0, 0, 20, 10));
+  EXPECT_FLOAT_EQ(r.distance(0, 5), 1.0f);
+  EXPECT_FLOAT_EQ(r.distance(10, 4), 5.0f);
+}
+
+TEST(MedialAxis, rectangle_axis_is_the_centre_line) {
+  const MaskImage m = rectangle(120, 60, 10, 20, 110, 41);  // 100 x 21 pixels, centre row 30
+  const MaskImage axis = medial_axis(m, distance_transform(m));
+  int on_centre = 0, total = 0;
+  for (int y = 0; y < m.height; ++y)
+    for (int x = 0; x < m.width; ++x)
+      if (axis(x, y)) {
+        ++total;
+        EXPECT_TRUE(m(x, y));
+        if (x > 25 && x < 95) {
+          EXPECT_NEAR(y, 30, 1);  // away from the corners the axis is the middle row
+          ++on_centre;
+        }
+      }
+  EXPECT_GE(on_centre, 65);
+  EXPECT_GT(total, on_centre);  // the corner branches (90-degree corners are kept)
+}
+
+TEST(MedialAxis, boundary_noise_does_not_create_long_branches) {
+  MaskImage m = rectangle(200, 80, 10, 20, 190, 61);
+  m(100, 19) = 1;  // a one-pixel bump on the top side
+  m(60, 61) = 1;
+  const MaskImage axis = medial_axis(m, distance_transform(m));
+  for (int y = 0; y < m.height; ++y)
+    for (int x = 40; x < 160; ++x)
+      if (axis(x, y)) EXPECT_NEAR(y, 40, 1) << x;
+}
+
+TEST(Contours, annulus_has_an_outer_contour_and_a_hole) {
+  MaskImage m(64, 64, 0);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const double r = std::hypot(x - 32, y - 32);
+      m(x, y) = (r <= 25 && r >= 10) ? 1 : 0;
+    }
+  const auto contours = find_contours(m);
+  ASSERT_EQ(contours.size(), 2u);
+  int holes = 0;
+  for (const auto& c : contours) {
+    holes += c.hole ? 1 : 0;
+    for (const auto& p : c.points) {
+      const double r = std::hypot(p.x() - 32.5, p.y() - 32.5);
+      EXPECT_TRUE(c.hole ? std::abs(r - 10) < 1.5 : std::abs(r - 25) < 1.5);
+    }
+  }
+  EXPECT_EQ(holes, 1);
+}
+
+}  // namespace
+}  // namespace polyskel::skeleton

@@ -1,0 +1,166 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/skeleton/naive_skeleton.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "polyskel/core/error.h"
+#include "polyskel/core/parallel.h"
+#include "polyskel/skeleton/perceptual_skeleton.h"
+#include "support/shapes.h"
+
+namespace polyskel::skeleton {
+namespace {
+
+// Smaller than the thesis defaults so the suite stays fast; the shapes are simple.
+NaiveSkeletonOptions test_options() {
+  NaiveSkeletonOptions o;
+  o.resolution = 256;
+  o.grid = 64;
+  return o;
+}
+
+double distance_to_segment(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double t = std::clamp((p - a).dot(d) / d.squaredNorm(), 0.0, 1.0);
+  return (p - (a + t * d)).norm();
+}
+
+TEST(HemisphereDirections, twenty_one_distinct_unit_directions) {
+  const auto dirs = hemisphere_directions(1);
+  ASSERT_EQ(dirs.size(), 21u);
+  EXPECT_LT((dirs[0] - Vec3(0, 0, 1)).norm(), 1e-12);
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    EXPECT_NEAR(dirs[i].norm(), 1.0, 1e-12);
+    for (std::size_t j = i + 1; j < dirs.size(); ++j) EXPECT_LT(std::abs(dirs[i].dot(dirs[j])), 0.99);
+  }
+  EXPECT_EQ(hemisphere_directions(0).size(), 6u);
+  EXPECT_EQ(hemisphere_directions(2).size(), 81u);
+}
+
+TEST(NaiveSkeleton, capsule_is_one_branch_on_the_axis) {
+  constexpr double kRadius = 0.3, kHalf = 1.2;
+  const TriMesh capsule = test::capsule(kRadius, kHalf, 48);
+  const auto r = compute_naive_skeleton(capsule, test_options());
+  const auto s = compute_stats(r.graph);
+  EXPECT_EQ(s.components, 1);
+  EXPECT_EQ(s.loops, 0);
+  EXPECT_EQ(s.leaves, 2);
+  EXPECT_EQ(s.joints, 0);
+  double max_off = 0.0, lo = 1e9, hi = -1e9;
+  for (int i = 0; i < r.graph.n_nodes(); ++i) {
+    const Vec3 p = r.graph.node(i);
+    max_off = std::max(max_off, distance_to_segment(p, Vec3(-kHalf, 0, 0), Vec3(kHalf, 0, 0)));
+    lo = std::min(lo, p.x());
+    hi = std::max(hi, p.x());
+    EXPECT_GT(r.graph.radius(i), 0.0);
+  }
+  EXPECT_LT(max_off, 0.25 * kRadius);    // centred
+  EXPECT_GT(hi - lo, 1.5 * kHalf);       // spans most of the axis
+}
+
+TEST(NaiveSkeleton, torus_has_one_loop_around_the_core_circle) {
+  constexpr double R = 1.0, r = 0.3;
+  const TriMesh torus = test::transformed(test::torus(R, r, 96, 32),
+                                          Eigen::AngleAxisd(0.4, Vec3(1, 0, 0)).toRotationMatrix(), Vec3(0.2, -0.1, 0.3));
+  const auto result = compute_naive_skeleton(torus, test_options());
+  const auto s = compute_stats(result.graph);
+  EXPECT_EQ(s.components, 1);
+  EXPECT_EQ(s.loops, 1);
+  const Eigen::Matrix3d inv = Eigen::AngleAxisd(-0.4, Vec3(1, 0, 0)).toRotationMatrix();
+  for (int i = 0; i < result.graph.n_nodes(); ++i) {
+    const Vec3 p = inv * (result.graph.node(i) - Vec3(0.2, -0.1, 0.3));
+    const double off = std::hypot(std::hypot(p.x(), p.y()) - R, p.z());
+    EXPECT_LT(off, 0.35 * r);
+  }
+}
+
+TEST(NaiveSkeleton, three_armed_star_has_three_leaves_one_joint) {
+  // A T of 2x2-voxel arms: along +x, -x and +y from a central block.
+  std::vector<std::array<int, 3>> voxels;
+  for (int x = -8; x < 10; ++x)
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) voxels.push_back({x, a, b});
+  for (int y = 2; y < 10; ++y)
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) voxels.push_back({a, y, b});
+  const TriMesh star = test::voxel_surface(voxels, 2);
+  const auto result = compute_naive_skeleton(star, test_options());
+  const auto s = compute_stats(result.graph);
+  EXPECT_EQ(s.components, 1);
+  EXPECT_EQ(s.loops, 0);
+  EXPECT_EQ(s.leaves, 3);
+  EXPECT_EQ(s.joints, 1);
+  // Arm centre lines: y = z = 1 for the bar, x = z = 1 for the stem.
+  for (int i = 0; i < result.graph.n_nodes(); ++i) {
+    const Vec3 p = result.graph.node(i);
+    const double bar = distance_to_segment(p, Vec3(-8, 1, 1), Vec3(10, 1, 1));
+    const double stem = distance_to_segment(p, Vec3(1, 1, 1), Vec3(1, 10, 1));
+    EXPECT_LT(std::min(bar, stem), 0.6);  // within 0.6 of a 2-wide arm's axis
+  }
+}
+
+TEST(NaiveSkeleton, interlocked_rings_give_two_loops_in_two_components) {
+  const TriMesh a = test::torus(1.0, 0.25, 96, 24);
+  const TriMesh b = test::transformed(test::torus(1.0, 0.25, 96, 24),
+                                      Eigen::AngleAxisd(M_PI / 2, Vec3(1, 0, 0)).toRotationMatrix(), Vec3(1.0, 0, 0));
+  const auto result = compute_naive_skeleton(test::merged({a, b}), test_options());
+  const auto s = compute_stats(result.graph);
+  EXPECT_EQ(s.components, 2);
+  EXPECT_EQ(s.loops, 2);
+}
+
+TEST(NaiveSkeleton, point_cloud_of_a_torus_has_one_loop) {
+  const TriMesh torus = test::torus(1.0, 0.35, 120, 40);
+  TriMesh cloud;
+  cloud.V = torus.V;  // vertices only: a point cloud
+  const auto result = compute_naive_skeleton(cloud, test_options());
+  const auto s = compute_stats(result.graph);
+  EXPECT_EQ(s.components, 1);
+  EXPECT_EQ(s.loops, 1);
+}
+
+TEST(NaiveSkeleton, same_result_with_one_and_two_threads) {
+  const TriMesh torus = test::torus(1.0, 0.3, 64, 24);
+  NaiveSkeletonOptions o = test_options();
+  o.resolution = 128;
+  NaiveSkeletonResult one, two;
+  {
+    ThreadLimit limit(1);
+    one = compute_naive_skeleton(torus, o);
+  }
+  {
+    ThreadLimit limit(2);
+    two = compute_naive_skeleton(torus, o);
+  }
+  EXPECT_EQ(one.graph.nodes, two.graph.nodes);
+  EXPECT_EQ(one.graph.radius, two.graph.radius);
+  EXPECT_EQ(one.graph.edges, two.graph.edges);
+}
+
+TEST(NaiveSkeleton, bad_input_throws) {
+  TriMesh mesh = test::icosphere(2);
+  TriMesh nan = mesh;
+  nan.V(3, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(compute_naive_skeleton(nan), InvalidInputError);
+  TriMesh bad = mesh;
+  bad.F(0, 2) = mesh.n_vertices() + 5;
+  EXPECT_THROW(compute_naive_skeleton(bad), InvalidInputError);
+  EXPECT_THROW(compute_naive_skeleton(TriMesh{}), InvalidInputError);
+  TriMesh few;
+  few.V = mesh.V.topRows(3);
+  EXPECT_THROW(compute_naive_skeleton(few), InvalidInputError);
+  NaiveSkeletonOptions o;
+  o.grid = 2;
+  EXPECT_THROW(compute_naive_skeleton(mesh, o), InvalidInputError);
+  o = {};
+  o.resolution = 10;
+  EXPECT_THROW(o.validate(), InvalidInputError);
+  EXPECT_THROW(parse_skeleton_method("accurate"), InvalidInputError);
+  EXPECT_EQ(parse_skeleton_method("naive"), SkeletonMethod::Naive);
+}
+
+}  // namespace
+}  // namespace polyskel::skeleton
