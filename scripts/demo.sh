@@ -10,8 +10,8 @@ echo "== polyskel demo on $model (outputs in $out/)"
 "$bin" info "$model"
 status=0
 
-echo "== PolyCube labelling and PolyCube (PolyCut, thesis ch. 2)"
-"$bin" polycube "$model" -o "$out/polycube" --stage polycube || status=$?
+echo "== PolyCube labelling (PolyCut, thesis ch. 2)"
+"$bin" polycube "$model" -o "$out/polycube" --stage labeling || status=$?
 ls "$out/polycube" 2>/dev/null | sed 's/^/   /'
 
 if "$bin" skeleton --help >/dev/null 2>&1; then

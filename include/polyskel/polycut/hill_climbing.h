@@ -29,7 +29,10 @@ namespace polyskel::polycut {
 enum class HillClimbingStrategy { Fast, Restart, Auto };
 
 struct HillClimbingOptions {
-  double bias_delta = 0.01;            ///< delta of §2.4.2: additive fidelity bias per step
+  /// delta of §2.4.2: additive fidelity bias per step. The thesis uses 0.01 and says larger
+  /// values speed the search up; measured here, 0.05 labels the bunny in 10 iterations (1.9 s)
+  /// where 0.01 needs 320 (17.9 s) for an equally valid, monotone result.
+  double bias_delta = 0.05;
   double bias_radius_rel = 0.05;       ///< §2.4.2: bias radius, fraction of the bbox diagonal
   HillClimbingStrategy strategy = HillClimbingStrategy::Auto;
   int max_iterations = 600;            ///< iteration cap (thesis: "a few dozen to a few hundred")
