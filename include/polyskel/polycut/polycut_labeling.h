@@ -25,7 +25,9 @@ struct PolycubeLabelingOptions {
   HillClimbingOptions hill_climbing;
   bool refine_when_needed = true;   ///< 1-to-4 refinement when no valid labelling is found
   int max_refinements = 3;
-  int max_refined_faces = 500000;   ///< never refine beyond this many triangles
+  /// Only meshes this coarse are refined: a fine mesh that fails needs a better search, not
+  /// more triangles.
+  int max_refined_faces = 60000;
 };
 
 /// Statistics of one labelling, as reported (and as the independent checker computes them).
