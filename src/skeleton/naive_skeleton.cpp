@@ -32,6 +32,7 @@ void NaiveSkeletonOptions::validate() const {
   if (!(margin >= 0.0 && margin <= 0.4)) fail(fmt::format("margin must be in [0, 0.4] (got {})", margin));
   if (pca_resolution < 16 || pca_resolution > 8192)
     fail(fmt::format("pca_resolution must be in [16, 8192] (got {})", pca_resolution));
+  if (mesh_closing_px < 0 || mesh_closing_px > 64) fail(fmt::format("mesh_closing_px must be in [0, 64] (got {})", mesh_closing_px));
   if (min_views < 1 || min_views > 1000) fail(fmt::format("min_views must be in [1, 1000] (got {})", min_views));
   if (!(zone_scale > 0.0 && zone_scale <= 10.0)) fail(fmt::format("zone_scale must be in (0, 10] (got {})", zone_scale));
   medial_axis.validate();
@@ -174,7 +175,7 @@ class PartSkeletonizer {
     add_time("voting", t.seconds());
     t.reset();
     carve_visual_hull(pairs, grid);
-    if (!points_) {
+    if (!points_ && o_.carve_solid) {
       // The solid must not split the hull (a part thinner than the grid can vanish from it):
       // then the visual hull alone is used, as in the thesis.
       detail::VoxelGrid carved = grid;
@@ -216,7 +217,9 @@ class PartSkeletonizer {
   }
 
   MaskImage silhouette(const OrthoCamera& camera) const {
-    if (!points_) return render::render_silhouette(local_, camera);
+    // Noisy or sliver triangles can miss pixel centres and leave pinholes, each of which would
+    // grow its own medial axis: a one-pixel closing removes them (holes wider than 2 px stay).
+    if (!points_) return render::close_mask(render::render_silhouette(local_, camera), o_.mesh_closing_px);
     render::PointSilhouetteOptions po = o_.point_silhouette;
     po.spacing = spacing_;
     return render::render_point_silhouette(local_.V, camera, po);

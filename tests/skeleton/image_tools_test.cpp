@@ -64,7 +64,9 @@ TEST(MedialAxis, boundary_noise_does_not_create_long_branches) {
   const MaskImage axis = medial_axis(m, distance_transform(m));
   for (int y = 0; y < m.height; ++y)
     for (int x = 40; x < 160; ++x)
-      if (axis(x, y)) EXPECT_NEAR(y, 40, 1) << x;
+      if (axis(x, y)) {
+        EXPECT_NEAR(y, 40, 1) << x;
+      }
 }
 
 TEST(Contours, annulus_has_an_outer_contour_and_a_hole) {

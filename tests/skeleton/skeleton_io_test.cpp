@@ -100,7 +100,9 @@ TEST(SkeletonGraph, stats_and_smoothing_keep_leaves_and_joints) {
   const SkeletonGraph smooth = laplacian_smoothing(g, {5, 0.5});
   const auto deg = degrees(g);
   for (int i = 0; i < g.n_nodes(); ++i)
-    if (deg[static_cast<std::size_t>(i)] != 2) EXPECT_EQ(smooth.node(i), g.node(i));
+    if (deg[static_cast<std::size_t>(i)] != 2) {
+      EXPECT_EQ(smooth.node(i), g.node(i));
+    }
   EXPECT_NE(smooth.node(3), g.node(3));
 }
 

@@ -79,12 +79,17 @@ struct NaiveSkeletonOptions {
   int pca_resolution = 128;         ///< provisional silhouette used for the pair's 2D PCA (§5.1.1)
   MedialAxisOptions medial_axis;    ///< 2D medial axis (§5.1.1, [SdB94])
   render::PointSilhouetteOptions point_silhouette;  ///< point clouds (§5.1.5)
+  /// Meshes: closing radius (pixels) applied to each silhouette against pinholes left by noisy
+  /// or sliver triangles that miss every pixel centre (0: off). Not in the thesis (a GPU
+  /// rasterizer has the same sampling; its noise tests had no such holes).
+  int mesh_closing_px = 0;
   /// Zones of influence are balls of radius zone_scale * r (§5.1.4 uses the maximal ball: 1).
   double zone_scale = 1.0;
   /// A voxel voted by fewer stereo pairs is not consistent across views (§5.1: spurious matches
   /// "will be inconsistent along the views"): it may connect branches but never end one.
   int min_views = 2;
   bool recover_loops = true;     ///< loop recovery of §5.1.4 (off: a forest)
+  bool carve_solid = true;       ///< meshes: drop hull voxels outside the solid (see above)
   SmoothingOptions smoothing;    ///< final Laplacian smoothing (§5.1.4)
   bool split_parts = true;       ///< skeletonize each connected part on its own (see above)
   void validate() const;         ///< @throws InvalidInputError naming the field
