@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <ctime>
 #include <filesystem>
-#include <map>
 #include <numbers>
 #include <random>
 #include <string>
@@ -22,6 +21,7 @@
 #include "polyskel/core/log.h"
 #include "polyskel/core/timer.h"
 #include "polyskel/geometry/mesh_measures.h"
+#include "polyskel/geometry/subdivision.h"
 #include "polyskel/io/read_mesh.h"
 #include "polyskel/registration/icp.h"
 #include "polyskel/registration/pose_registration.h"
@@ -199,37 +199,12 @@ int run_candidates(const fs::path& a, const fs::path& b) {
   return 0;
 }
 
-/// 1-to-4 midpoint subdivision; the same connectivity for every pose of one mesh.
-TriMesh subdivide(const TriMesh& mesh) {
-  std::map<std::pair<int, int>, int> midpoint;
-  std::vector<Vec3> points;
-  for (int v = 0; v < mesh.n_vertices(); ++v) points.push_back(mesh.vertex(v));
-  auto mid = [&](int a, int b) {
-    const auto key = std::minmax(a, b);
-    auto [it, inserted] = midpoint.emplace(key, static_cast<int>(points.size()));
-    if (inserted) points.push_back(0.5 * (mesh.vertex(a) + mesh.vertex(b)));
-    return it->second;
-  };
-  TriMesh out;
-  out.F.resize(4 * mesh.n_faces(), 3);
-  for (int f = 0; f < mesh.n_faces(); ++f) {
-    const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
-    const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
-    out.F.row(4 * f) << a, ab, ca;
-    out.F.row(4 * f + 1) << ab, b, bc;
-    out.F.row(4 * f + 2) << ca, bc, c;
-    out.F.row(4 * f + 3) << ab, bc, ca;
-  }
-  out.V.resize(static_cast<Eigen::Index>(points.size()), 3);
-  for (size_t i = 0; i < points.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
-  return out;
-}
-
+/// Speed on poses made larger by 1-to-4 subdivision (the same connectivity for every pose).
 int run_speed(const fs::path& a, const fs::path& b, int levels) {
   TriMesh source = io::read_mesh(a), target = io::read_mesh(b);
   for (int i = 0; i < levels; ++i) {
-    source = subdivide(source);
-    target = subdivide(target);
+    source = geometry::subdivide_midpoint(source);
+    target = geometry::subdivide_midpoint(target);
   }
   fmt::print("{} vs {}, {} subdivision(s): {} vertices, {} faces\n", a.filename().string(), b.filename().string(),
              levels, source.n_vertices(), source.n_faces());

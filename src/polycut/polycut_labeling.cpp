@@ -2,12 +2,12 @@
 #include "polyskel/polycut/polycut_labeling.h"
 
 #include <cmath>
-#include <map>
 #include <numbers>
 
 #include "polyskel/core/error.h"
 #include "polyskel/core/log.h"
 #include "polyskel/geometry/mesh_measures.h"
+#include "polyskel/geometry/subdivision.h"
 #include "polyskel/geometry/topology_report.h"
 
 namespace polyskel::polycut {
@@ -45,40 +45,7 @@ LabelingSummary summarize_labeling(const TriMesh& mesh, const Labeling& labels,
   return s;
 }
 
-TriMesh subdivide_midpoint(const TriMesh& mesh) {
-  std::map<std::pair<int, int>, int> midpoint;
-  std::vector<Vec3> points;
-  for (int v = 0; v < mesh.n_vertices(); ++v) points.push_back(mesh.vertex(v));
-  auto mid = [&](int a, int b) {
-    const auto key = std::minmax(a, b);
-    auto it = midpoint.find(key);
-    if (it != midpoint.end()) return it->second;
-    points.push_back(0.5 * (mesh.vertex(a) + mesh.vertex(b)));
-    return midpoint[key] = static_cast<int>(points.size()) - 1;
-  };
-  TriMesh out;
-  out.F.resize(4 * mesh.n_faces(), 3);
-  for (int f = 0; f < mesh.n_faces(); ++f) {
-    const int a = mesh.F(f, 0), b = mesh.F(f, 1), c = mesh.F(f, 2);
-    const int ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
-    out.F.row(4 * f + 0) << a, ab, ca;
-    out.F.row(4 * f + 1) << ab, b, bc;
-    out.F.row(4 * f + 2) << ca, bc, c;
-    out.F.row(4 * f + 3) << ab, bc, ca;
-  }
-  out.V.resize(static_cast<Eigen::Index>(points.size()), 3);
-  for (size_t i = 0; i < points.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = points[i].transpose();
-  return out;
-}
-
 namespace {
-
-/// Labels carried from a mesh to its 1-to-4 refinement (each child takes its parent's).
-Labeling refine_labels(const Labeling& labels) {
-  Labeling out(4 * labels.size());
-  for (Eigen::Index f = 0; f < labels.size(); ++f) out.segment(4 * f, 4).setConstant(labels(f));
-  return out;
-}
 
 void require_closed_manifold(const TriMesh& mesh) {
   if (mesh.n_faces() == 0) throw TopologyError("the mesh has no triangles");
@@ -128,7 +95,6 @@ PolycubeLabelingResult run_pipeline(const TriMesh& input, const Labeling* start,
     result.surface.F.col(1).swap(result.surface.F.col(2));
     result.flipped_orientation = true;
   }
-  Labeling carried;
   const Labeling* seed = start;
   StageTimes times;
   while (true) {
@@ -140,7 +106,7 @@ PolycubeLabelingResult run_pipeline(const TriMesh& input, const Labeling* start,
       break;
     logger().info("no valid monotone labelling on {} triangles: refining 1-to-4", result.surface.n_faces());
     Timer timer;
-    result.surface = subdivide_midpoint(result.surface);
+    result.surface = geometry::subdivide_midpoint(result.surface);
     ++result.n_refinements;
     // Restart from scratch on the refined surface: a coarse failure is a poor seed.
     seed = nullptr;
@@ -153,8 +119,6 @@ PolycubeLabelingResult run_pipeline(const TriMesh& input, const Labeling* start,
                   : !result.final.valid ? "not converged: labelling invalid (" + result.hill_climbing.stop_reason + ")"
                   : "not converged: " + std::to_string(result.final.n_turning_points) +
                         " turning points left (" + result.hill_climbing.stop_reason + ")";
-  (void)carried;
-  (void)refine_labels;
   return result;
 }
 

@@ -74,7 +74,4 @@ PolycubeLabelingResult refine_polycube_labeling(const TriMesh& mesh, const Label
                                                 const PolycubeLabelingOptions& options = {},
                                                 const ProgressCallback& progress = {});
 
-/// 1-to-4 midpoint subdivision (exact on planar faces).
-TriMesh subdivide_midpoint(const TriMesh& mesh);
-
 }  // namespace polyskel::polycut
