@@ -95,14 +95,21 @@ class HillClimber {
       } else if ((result.iterations - last_progress) % options_.bias_growth_interval == 0) {
         bias_scale_ = std::min(bias_scale_ * options_.bias_growth, options_.max_bias_scale);
       }
-      if (options_.strategy == HillClimbingStrategy::Auto && !restart &&
+      if (options_.strategy == HillClimbingStrategy::Auto &&
           result.iterations - last_progress >= options_.stall_iterations) {
-        // Fast stalled: restart every branch from the best one, restartable from now on.
+        // Stalled: thaw the frozen charts around the turning points left, restart every
+        // branch from the best one, and keep restarting on events from now on.
         restart = true;
         result.used_restart = true;
-        const auto& best = branches[static_cast<size_t>(best_branch(branches))];
-        for (auto& branch : branches) branch = best;
+        Branch best = branches[static_cast<size_t>(best_branch(branches))];
+        result.n_thawed_charts += thaw_near_turning_points(best);
+        result.n_dissolved_charts += dissolve_charts_at_turning_points(best);
+        for (auto& branch : branches) {
+          branch = best;
+          branch.bias.setZero();
+        }
         last_progress = result.iterations;
+        best_turning_points = std::numeric_limits<int>::max();
       }
       solved = find_solved(branches);
       logger().debug("hill climbing {}: {:.2f}s, frozen {}, turning points per branch {} {} {} {} {} {}",
@@ -187,16 +194,91 @@ class HillClimber {
     const int label = branch.analysis.chart_label[static_cast<size_t>(c)];
     for (int f : faces)
       if (frozen_[static_cast<size_t>(f)] || !(allowed_[static_cast<size_t>(f)] >> label & 1)) return false;
-    for (int f : faces) {
+    frozen_charts_.push_back({faces, label});
+    apply_frozen_chart(frozen_charts_.back());
+    return true;
+  }
+
+  struct FrozenChart {
+    std::vector<int> faces;
+    int label;
+  };
+
+  /// Fixes a chart's faces and bars its ring from its label and the opposite one.
+  void apply_frozen_chart(const FrozenChart& chart) {
+    for (int f : chart.faces) {
       frozen_[static_cast<size_t>(f)] = 1;
-      allowed_[static_cast<size_t>(f)] = static_cast<std::uint8_t>(1u << label);
+      allowed_[static_cast<size_t>(f)] = static_cast<std::uint8_t>(1u << chart.label);
     }
-    const auto ring_mask = static_cast<std::uint8_t>(~((1u << label) | (1u << opposite_label(label))));
-    for (int f : faces)
+    const auto ring_mask = static_cast<std::uint8_t>(~((1u << chart.label) | (1u << opposite_label(chart.label))));
+    for (int f : chart.faces)
       for (int k = 0; k < 3; ++k)
         for (int g : adjacency_.vertex_faces.row(mesh_.F(f, k)))
           if (!frozen_[static_cast<size_t>(g)]) allowed_[static_cast<size_t>(g)] &= ring_mask;
-    return true;
+  }
+
+  /// Beyond the thesis: a turning point that resists biasing usually sits on a small chart
+  /// squeezed between larger ones. On a stall, the smaller chart of each non-monotone
+  /// boundary is dissolved into its neighbours (its label forbidden on it, a local re-cut),
+  /// as §2.4.2 merges charts with too few boundaries. Returns how many were dissolved.
+  int dissolve_charts_at_turning_points(Branch& branch) {
+    std::vector<std::uint8_t> masks = allowed_;
+    std::vector<int> seeds;
+    std::vector<char> done(static_cast<size_t>(branch.analysis.n_charts()), 0);
+    int dissolved = 0;
+    for (size_t b = 0; b < branch.analysis.boundaries.size(); ++b) {
+      if (branch.monotonicity[b].n_turning_points == 0) continue;
+      const auto& boundary = branch.analysis.boundaries[b];
+      const auto size = [&](int c) { return branch.analysis.chart_faces[static_cast<size_t>(c)].size(); };
+      const int chart = size(boundary.chart_a) <= size(boundary.chart_b) ? boundary.chart_a : boundary.chart_b;
+      if (done[static_cast<size_t>(chart)]) continue;
+      done[static_cast<size_t>(chart)] = 1;
+      const auto& faces = branch.analysis.chart_faces[static_cast<size_t>(chart)];
+      if (frozen_[static_cast<size_t>(faces.front())]) continue;
+      const auto bit = static_cast<std::uint8_t>(1u << branch.analysis.chart_label[static_cast<size_t>(chart)]);
+      for (int f : faces) {
+        if ((masks[static_cast<size_t>(f)] & ~bit) == 0) continue;
+        masks[static_cast<size_t>(f)] &= static_cast<std::uint8_t>(~bit);
+        seeds.push_back(f);
+      }
+      ++dissolved;
+    }
+    if (seeds.empty()) return 0;
+    auto region = grow_face_region(mesh_, adjacency_, seeds, 2);
+    region.erase(std::remove_if(region.begin(), region.end(), [&](int f) { return frozen_[static_cast<size_t>(f)] != 0; }),
+                 region.end());
+    relabel_region(problem_, branch.labels, region, nullptr, &masks);
+    evaluate(branch);
+    if (!branch.valid) {
+      repair_validity(mesh_, adjacency_, problem_, branch.labels, allowed_);
+      evaluate(branch);
+    }
+    return dissolved;
+  }
+
+  /// Beyond the thesis: when the search stalls, the turning points left often lie on the
+  /// boundary of a chart frozen earlier whose neighbour changed since. Thaws the frozen charts
+  /// within twice the bias radius of the turning points of `branch`; returns how many.
+  int thaw_near_turning_points(const Branch& branch) {
+    std::vector<char> near_tp(static_cast<size_t>(mesh_.n_faces()), 0);
+    std::vector<int> near;
+    for (const auto& m : branch.monotonicity)
+      for (int v : m.turning_vertices) {
+        near.clear();
+        locator_.faces_near(mesh_.vertex(v), 2.0 * radius_, near);
+        for (int f : near) near_tp[static_cast<size_t>(f)] = 1;
+      }
+    std::vector<FrozenChart> kept;
+    for (auto& chart : frozen_charts_) {
+      const bool touches = std::any_of(chart.faces.begin(), chart.faces.end(), [&](int f) { return near_tp[static_cast<size_t>(f)] != 0; });
+      if (!touches) kept.push_back(std::move(chart));
+    }
+    const int thawed = static_cast<int>(frozen_charts_.size() - kept.size());
+    frozen_charts_ = std::move(kept);
+    std::fill(frozen_.begin(), frozen_.end(), 0);
+    std::fill(allowed_.begin(), allowed_.end(), kAllLabels);
+    for (const auto& chart : frozen_charts_) apply_frozen_chart(chart);
+    return thawed;
   }
 
   /// Copies the frozen charts into a branch, with the labels their source branch had around
@@ -297,6 +379,7 @@ class HillClimber {
   std::vector<std::uint8_t> frozen_;
   int previous_charts_ = 0;
   double bias_scale_ = 1.0;
+  std::vector<FrozenChart> frozen_charts_;
 };
 
 }  // namespace

@@ -37,7 +37,9 @@ struct HillClimbingOptions {
   HillClimbingStrategy strategy = HillClimbingStrategy::Auto;
   int max_iterations = 600;            ///< iteration cap (thesis: "a few dozen to a few hundred")
   double max_seconds = 120.0;          ///< wall-clock cap
-  int stall_iterations = 60;           ///< auto: iterations without progress before restarting
+  /// auto: iterations without progress before thawing the frozen charts around the turning
+  /// points left and restarting every branch from the best one (beyond the thesis).
+  int stall_iterations = 30;
   /// Beyond the thesis: while no turning point is resolved and no chart frozen for
   /// `bias_growth_interval` iterations, the per-step bias grows by this factor (reset on
   /// progress). 1 gives the thesis' constant delta; the default reaches the same solutions
@@ -58,6 +60,8 @@ struct HillClimbingResult {
   int iterations = 0;
   int n_frozen_charts = 0;
   int n_restarts = 0;
+  int n_thawed_charts = 0;     ///< frozen charts released again after stalls (auto strategy)
+  int n_dissolved_charts = 0;  ///< small charts at stubborn turning points merged away (auto)
   bool used_restart = false;   ///< the restartable strategy ran
   std::string stop_reason;
 };
