@@ -91,9 +91,6 @@ class HillClimber {
       if (newly_frozen > 0 || min_tp < best_turning_points) {
         last_progress = result.iterations;
         best_turning_points = std::min(best_turning_points, min_tp);
-        bias_scale_ = 1.0;
-      } else if ((result.iterations - last_progress) % options_.bias_growth_interval == 0) {
-        bias_scale_ = std::min(bias_scale_ * options_.bias_growth, options_.max_bias_scale);
       }
       if (options_.strategy == HillClimbingStrategy::Auto &&
           result.iterations - last_progress >= options_.stall_iterations) {
@@ -141,7 +138,7 @@ class HillClimber {
   /// Biases the fidelity around every active turning point and re-cuts there.
   void step(Branch& branch, int b) const {
     const int axis = kBranchAxis[static_cast<size_t>(b)];
-    const double delta = kBranchSign[static_cast<size_t>(b)] * options_.bias_delta * bias_scale_;
+    const double delta = kBranchSign[static_cast<size_t>(b)] * options_.bias_delta;
     std::vector<int> near, region;
     std::vector<char> in_region(static_cast<size_t>(mesh_.n_faces()), 0);
     for (const auto& m : branch.monotonicity)
@@ -378,7 +375,6 @@ class HillClimber {
   std::vector<std::uint8_t> allowed_;
   std::vector<std::uint8_t> frozen_;
   int previous_charts_ = 0;
-  double bias_scale_ = 1.0;
   std::vector<FrozenChart> frozen_charts_;
 };
 

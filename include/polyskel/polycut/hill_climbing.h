@@ -40,13 +40,6 @@ struct HillClimbingOptions {
   /// auto: iterations without progress before thawing the frozen charts around the turning
   /// points left and restarting every branch from the best one (beyond the thesis).
   int stall_iterations = 30;
-  /// Beyond the thesis: while no turning point is resolved and no chart frozen for
-  /// `bias_growth_interval` iterations, the per-step bias grows by this factor (reset on
-  /// progress). 1 gives the thesis' constant delta; the default reaches the same solutions
-  /// as larger constant deltas in a fraction of the iterations.
-  double bias_growth = 1.0;
-  int bias_growth_interval = 3;
-  double max_bias_scale = 64.0;
   /// Beyond the thesis: the accumulated bias of a face is clamped to [-max_bias, max_bias],
   /// the range of the fidelity term itself, so that a turning point that resists does not
   /// end up drowning the compactness term (which would shatter the region into slivers).
