@@ -5,7 +5,15 @@ find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED CONFIG)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+# OpenCV core + imgproc from libopencv-imgproc-dev. Its CMake package file ships only with the
+# full libopencv-dev (GUI stacks included), so look the two libraries up directly.
+find_path(OpenCV_INCLUDE_DIRS opencv2/imgproc.hpp PATH_SUFFIXES opencv4 REQUIRED)
+foreach(component core imgproc)
+  find_library(OPENCV_${component}_LIBRARY opencv_${component} REQUIRED)
+  add_library(opencv_${component} INTERFACE)
+  target_include_directories(opencv_${component} SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(opencv_${component} INTERFACE ${OPENCV_${component}_LIBRARY})
+endforeach()
 find_package(Threads REQUIRED)
 
 # Debian's libmaxflow-dev ships a pkg-config file, no CMake package.
