@@ -15,6 +15,9 @@ foreach(component core imgproc)
   target_link_libraries(opencv_${component} INTERFACE ${OPENCV_${component}_LIBRARY})
 endforeach()
 find_package(Threads REQUIRED)
+# Pictures (PNG through zlib) and glTF export (Debian libtinygltf-dev ships a shared library).
+find_package(ZLIB REQUIRED)
+find_package(TinyGLTF REQUIRED)
 
 # Debian's libmaxflow-dev ships a pkg-config file, no CMake package.
 find_path(MAXFLOW_INCLUDE_DIR maxflow.h PATH_SUFFIXES maxflow-3.0 REQUIRED)

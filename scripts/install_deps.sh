@@ -7,7 +7,10 @@ packages=(
   libcli11-dev nlohmann-json3-dev libspdlog-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcgal-dev libsuitesparse-dev
   python3-numpy python3-scipy
+  zlib1g-dev libtinygltf-dev chromium
 )
+# The viewer bundles three.js from npm at build time; any Node.js with npm will do.
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
