@@ -34,6 +34,13 @@ target_include_directories(polyskel_tetgen SYSTEM INTERFACE ${TETGEN_INCLUDE_DIR
 target_compile_definitions(polyskel_tetgen INTERFACE TETLIBRARY)
 target_link_libraries(polyskel_tetgen INTERFACE ${TETGEN_LIBRARY})
 
+# Debian's libsuitesparse-dev: CHOLMOD (sparse Cholesky of the PolyCut deformation), no CMake package.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+add_library(polyskel_cholmod INTERFACE)
+target_include_directories(polyskel_cholmod SYSTEM INTERFACE ${CHOLMOD_INCLUDE_DIR})
+target_link_libraries(polyskel_cholmod INTERFACE ${CHOLMOD_LIBRARY})
+
 if(POLYSKEL_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -8,7 +8,7 @@ if(POLYCUT_LABELING_SOURCES OR POLYCUT_VOLUME_SOURCES)
   polyskel_add_module(polycut
     SOURCES ${POLYCUT_LABELING_SOURCES} ${POLYCUT_VOLUME_SOURCES}
     DEPS polyskel::core polyskel::geometry polyskel::io
-    PRIVATE_DEPS TBB::tbb polyskel_maxflow polyskel_tetgen)
+    PRIVATE_DEPS TBB::tbb polyskel_maxflow polyskel_tetgen polyskel_cholmod)
 else()
   add_library(polyskel_polycut INTERFACE)
   add_library(polyskel::polycut ALIAS polyskel_polycut)
