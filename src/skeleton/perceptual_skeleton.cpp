@@ -9,17 +9,24 @@ namespace polyskel::skeleton {
 
 SkeletonMethod parse_skeleton_method(const std::string& name) {
   if (name == "naive") return SkeletonMethod::Naive;
-  throw InvalidInputError(fmt::format("unknown skeleton method '{}' (available: naive)", name));
+  if (name == "accurate") return SkeletonMethod::Accurate;
+  throw InvalidInputError(fmt::format("unknown skeleton method '{}' (available: naive, accurate)", name));
 }
 
 std::string to_string(SkeletonMethod method) {
   switch (method) {
     case SkeletonMethod::Naive: return "naive";
+    case SkeletonMethod::Accurate: return "accurate";
   }
   return "unknown";
 }
 
-void SkeletonOptions::validate() const { naive.validate(); }
+void SkeletonOptions::validate() const {
+  if (method == SkeletonMethod::Accurate)
+    accurate.validate();
+  else
+    naive.validate();
+}
 
 SkeletonResult compute_skeleton(const TriMesh& shape, const SkeletonOptions& options,
                                 const ProgressCallback& progress) {
@@ -31,6 +38,13 @@ SkeletonResult compute_skeleton(const TriMesh& shape, const SkeletonOptions& opt
       result.graph = std::move(r.graph);
       result.times = std::move(r.times);
       result.naive = r.stats;
+      break;
+    }
+    case SkeletonMethod::Accurate: {
+      AccurateSkeletonResult r = compute_accurate_skeleton(shape, options.accurate, progress);
+      result.graph = std::move(r.graph);
+      result.times = std::move(r.times);
+      result.accurate = std::move(r.stats);
       break;
     }
   }

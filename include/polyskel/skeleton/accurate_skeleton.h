@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file
+/// The accurate perception-based curve-skeleton (thesis §5.2, [LS13a]): silhouettes from a
+/// rotation about a principal axis, Smoothed Local Symmetry filtered by local uniqueness and
+/// occlusion (contour_symmetry.h), scanline bundles (symmetry_matching.h), back-projection
+/// (Eq. 5.7-5.8), thickness (§5.2.4) and curves by 1D moving least squares plus smoothing
+/// (§5.2.5).
+///
+/// Steps and options (thesis value in brackets):
+/// | step | source | option (default) |
+/// |---|---|---|
+/// | views: rotation about a PCA axis, 3 degree steps over 180 degrees | §5.2.1 | `step_deg` (3), `sweep_deg` (180) |
+/// | one sequence per PCA axis, clouds merged | beyond §5.2.1 | `sequences` (3; 1 = thesis) |
+/// | silhouettes + Phi | §5.2.1 | `resolution` (512), `margin` (0.05) |
+/// | SLS + Eq. 4.3/4.4 | §4.2.1 | `symmetry` |
+/// | bundles | §5.2.2, Eq. 5.6 | `rows`, `matching` (delta 2 px, >= 3 observations) |
+/// | least-squares ray intersection | §5.2.3, Eq. 5.7-5.8 | `max_residual_px` (1), `min_span_deg` (30) |
+/// | bundles of the same 3D point grouped | §5.2.2 second pass | `merge_px` (1.5) |
+/// | thickness = min DT over the bundle | §5.2.4 | - |
+/// | 1D MLS (PCA line projection) | §5.2.5 | `mls_iterations` (3), `mls_radius_px` (4) |
+/// | graph, loops, pruning, smoothing | §5.2.5 | `node_spacing`, `loop_length`, `prune_length`, `smoothing_iterations` |
+/// | stop rule: no new 3D points from new views | §5.2.7 asks for it | `stop_rule` (on), `stop_block` (10 views) |
+///
+/// Deviations (and why):
+/// - Three sequences, one about each PCA axis. A row plane of a rotation about axis e holds
+///   every 3D point of that row, so axis pieces whose tangent is perpendicular to e project on
+///   image rows in every view of the sequence and cannot be located by scanline matching
+///   (torus and helix seen about an in-plane axis). No tangent is perpendicular to all three
+///   axes.
+/// - Eq. 5.7's two planes per ray are replaced by the ray's two image-axis planes
+///   (right . x = right . o, up . x = up . o): the same least squares, and no division by
+///   d_x (Eq. 5.7 is singular for rays with d_x = 0).
+/// - Bundles whose views span less than `min_span_deg` are dropped: with 3 degree steps a
+///   3-view bundle fixes depth 20 times worse than columns. Observations whose reprojection is
+///   more than `max_residual_px` away are removed (a mismatch), the worst first.
+/// - Curves: the cloud after MLS is clustered into nodes `node_spacing` x median thickness
+///   apart, nodes whose points touch are linked, a spanning tree is taken and the links that
+///   close a cycle longer than `loop_length` x thickness are put back (loops), leaf branches
+///   shorter than `prune_length` x thickness are pruned, components closer than
+///   `bridge_length` x thickness are joined, and the polylines get Taubin lambda/mu smoothing
+///   (a Laplacian smoothing that does not shrink closed loops; plain Laplacian pulls a torus
+///   axis inwards by ~0.5% of the diagonal).
+/// - Point clouds are not supported (§5.2.7: Phi needs a surface).
+
+#include <vector>
+
+#include "polyskel/core/progress.h"
+#include "polyskel/core/timer.h"
+#include "polyskel/core/types.h"
+#include "polyskel/render/camera.h"
+#include "polyskel/skeleton/contour_symmetry.h"
+#include "polyskel/skeleton/skeleton_graph.h"
+#include "polyskel/skeleton/symmetry_matching.h"
+
+namespace polyskel::skeleton {
+
+struct AccurateSkeletonOptions {
+  int resolution = 512;     ///< silhouette size in pixels (square)
+  double margin = 0.05;     ///< image border, fraction of the image
+  double step_deg = 3.0;    ///< §5.2.1: rotation step
+  double sweep_deg = 180.0; ///< §5.2.1: total rotation (at most 60 views)
+  int sequences = 3;        ///< rotations about the first `sequences` PCA axes (thesis: 1)
+  bool stop_rule = true;    ///< §5.2.7: stop a sequence when new views add no new 3D points
+  int stop_block = 10;      ///< views added between two stop-rule checks
+  double stop_new_fraction = 0.01;  ///< "no new points": fewer than this fraction of the cloud is new
+  ContourSymmetryOptions symmetry;
+  RowSampleOptions rows;
+  MatchingOptions matching;  ///< first_link_px <= 0: computed from the scene
+  double max_residual_px = 1.0;   ///< reprojection error allowed per observation
+  double min_span_deg = 30.0;     ///< views of a bundle must span at least this angle
+  double merge_px = 1.5;          ///< second pass: bundles of one row whose points are this close
+  int mls_iterations = 3;         ///< §5.2.5
+  double mls_radius_px = 4.0;     ///< §5.2.5: "proportional to the distance of two adjacent pixels"
+  double node_spacing = 0.5;      ///< x median thickness
+  double link_px = 3.0;           ///< points this close (pixels) link their nodes
+  double loop_length = 6.0;       ///< x thickness: shortest cycle accepted as a loop (> 2 pi)
+  double prune_length = 2.0;      ///< x thickness: shorter leaf branches are pruned
+  double bridge_length = 3.0;     ///< x thickness: components this close are joined
+  int smoothing_iterations = 10;  ///< Taubin lambda/mu pairs on the final polylines
+  void validate() const;          ///< @throws InvalidInputError
+};
+
+struct AccurateSkeletonStats {
+  int views = 0;                      ///< silhouettes rendered (all sequences)
+  std::vector<int> views_per_sequence;
+  long long symmetry_points = 0;      ///< SLS points found
+  long long kept_points = 0;          ///< unique and occlusion-free
+  long long row_samples = 0;
+  int bundles = 0;                    ///< after matching (>= min_observations)
+  int cloud_points = 0;               ///< back-projected points kept
+  int loops_closed = 0;
+  int pruned_branches = 0;
+  int bridges = 0;
+};
+
+struct AccurateSkeletonResult {
+  SkeletonGraph graph;
+  Eigen::MatrixX3d cloud;       ///< back-projected points (§5.2.3), before MLS
+  Eigen::VectorXd cloud_radius; ///< their thickness (§5.2.4)
+  AccurateSkeletonStats stats;
+  StageTimes times;
+};
+
+/// Least-squares intersection of rays (origin o_i, unit direction d_i), Eq. 5.7-5.8.
+/// @throws InvalidInputError for fewer than two rays or sizes that differ.
+Vec3 intersect_rays(const std::vector<Vec3>& origins, const std::vector<Vec3>& directions);
+
+/// The cameras of one sequence: rotations about `axis` through `center`, views looking along
+/// cos(t) f + sin(t) g (f, g completing the axis to an orthonormal frame), image up = axis,
+/// so every 3D point keeps its row in every view (a rectified sequence, §5.2.2).
+std::vector<render::OrthoCamera> rotation_sequence(const Vec3& axis, const Vec3& center, double pixel_size,
+                                                   int resolution, double step_deg, int n_views);
+
+/// Curves from a point cloud with thickness (§5.2.5 and the deviations above). `pixel` is
+/// the world size of one pixel. Fills `stats` loops_closed, pruned_branches, bridges.
+SkeletonGraph curves_from_cloud(const Eigen::MatrixX3d& points, const Eigen::VectorXd& radius, double pixel,
+                                const AccurateSkeletonOptions& options, AccurateSkeletonStats* stats = nullptr);
+
+/// Runs the method on a triangle mesh.
+/// @throws InvalidInputError for invalid options, an empty mesh or a mesh without faces.
+AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const AccurateSkeletonOptions& options = {},
+                                                 const ProgressCallback& progress = {});
+
+/// Maximal-ball reconstruction (Fig. 5.15): one icosphere (`levels` subdivisions) per node
+/// with a positive radius.
+TriMesh maximal_balls(const SkeletonGraph& graph, int levels = 1);
+
+}  // namespace polyskel::skeleton

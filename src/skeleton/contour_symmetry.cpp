@@ -1,0 +1,228 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/skeleton/contour_symmetry.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "polyskel/core/error.h"
+#include "polyskel/skeleton/image_tools.h"
+
+namespace polyskel::skeleton {
+
+using Eigen::Vector2d;
+
+void ContourSymmetryOptions::validate() const {
+  const auto fail = [](const std::string& what) { throw InvalidInputError("contour symmetry: " + what); };
+  if (!(smoothing_px >= 0.0 && smoothing_px <= 50.0)) fail(fmt::format("smoothing_px must be in [0, 50] (got {})", smoothing_px));
+  if (!(max_chord_angle_deg > 0.0 && max_chord_angle_deg < 90.0))
+    fail(fmt::format("max_chord_angle_deg must be in (0, 90) (got {})", max_chord_angle_deg));
+  if (!(same_point_px >= 0.0)) fail(fmt::format("same_point_px must be >= 0 (got {})", same_point_px));
+  if (!(competitor_thickness_ratio >= 0.0)) fail("competitor_thickness_ratio must be >= 0");
+  if (max_layers < 1) fail(fmt::format("max_layers must be >= 1 (got {})", max_layers));
+  if (!(phi_margin_px >= 0.0)) fail("phi_margin_px must be >= 0");
+  if (!(min_thickness_px >= 0.0)) fail("min_thickness_px must be >= 0");
+}
+
+std::size_t ContourSymmetry::count_kept() const {
+  return static_cast<std::size_t>(
+      std::count_if(points.begin(), points.end(), [](const SymmetryPoint& p) { return p.unique && p.occlusion_free; }));
+}
+
+namespace {
+
+struct Sample {
+  Vector2d p;       // smoothed position
+  Vector2d n;       // inward unit normal
+  int contour = 0;  // contour id
+  int next = 0;     // index of the next sample along the same contour
+};
+
+// Gaussian smoothing of a closed polyline (circular convolution), then inward normals.
+void append_smoothed(const std::vector<Vector2d>& pts, double sigma, const render::MaskImage& mask, int contour_id,
+                     std::vector<Sample>& out) {
+  const int n = static_cast<int>(pts.size());
+  const int radius = std::min(n / 2 - 1, static_cast<int>(std::ceil(3.0 * sigma)));
+  std::vector<double> w(static_cast<std::size_t>(std::max(radius, 0)) + 1, 1.0);
+  if (sigma > 0.0)
+    for (int k = 0; k <= radius; ++k) w[static_cast<std::size_t>(k)] = std::exp(-0.5 * k * k / (sigma * sigma));
+  std::vector<Vector2d> s(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    Vector2d acc = w[0] * pts[static_cast<std::size_t>(i)];
+    double sw = w[0];
+    for (int k = 1; k <= radius; ++k) {
+      acc += w[static_cast<std::size_t>(k)] *
+             (pts[static_cast<std::size_t>((i + k) % n)] + pts[static_cast<std::size_t>((i - k + n) % n)]);
+      sw += 2.0 * w[static_cast<std::size_t>(k)];
+    }
+    s[static_cast<std::size_t>(i)] = acc / sw;
+  }
+  const std::size_t base = out.size();
+  int votes = 0;
+  for (int i = 0; i < n; ++i) {
+    const Vector2d t = s[static_cast<std::size_t>((i + 1) % n)] - s[static_cast<std::size_t>((i - 1 + n) % n)];
+    Vector2d nn(-t.y(), t.x());
+    const double len = nn.norm();
+    nn = len > 0 ? Vector2d(nn / len) : Vector2d(1, 0);
+    const Vector2d probe = s[static_cast<std::size_t>(i)] + 1.5 * nn;
+    const int px = static_cast<int>(std::floor(probe.x())), py = static_cast<int>(std::floor(probe.y()));
+    votes += mask.at_or(px, py, 0) ? 1 : -1;
+    out.push_back({s[static_cast<std::size_t>(i)], nn, contour_id, static_cast<int>(base) + (i + 1) % n});
+  }
+  if (votes < 0)
+    for (std::size_t i = base; i < out.size(); ++i) out[i].n = -out[i].n;
+}
+
+double bilinear(const cv::Mat& img, const Vector2d& q) {
+  // Pixel (x, y) has its centre at (x + 0.5, y + 0.5).
+  const double fx = q.x() - 0.5, fy = q.y() - 0.5;
+  const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+  const double tx = fx - x0, ty = fy - y0;
+  const auto at = [&](int x, int y) -> double {
+    if (x < 0 || y < 0 || x >= img.cols || y >= img.rows) return 0.0;
+    return img.at<float>(y, x);
+  };
+  return (1 - ty) * ((1 - tx) * at(x0, y0) + tx * at(x0 + 1, y0)) + ty * ((1 - tx) * at(x0, y0 + 1) + tx * at(x0 + 1, y0 + 1));
+}
+
+}  // namespace
+
+ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::LayerImage& layers,
+                                 const ContourSymmetryOptions& o) {
+  o.validate();
+  if (mask.empty()) throw InvalidInputError("contour symmetry: empty mask");
+  if (!layers.empty() && (layers.width != mask.width || layers.height != mask.height))
+    throw InvalidInputError("contour symmetry: Phi image and mask differ in size");
+  ContourSymmetry result;
+  const int W = mask.width, H = mask.height;
+
+  // Distance transform (image border = background), in pixels between pixel centres.
+  cv::Mat bin(H, W, CV_8U);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) bin.at<std::uint8_t>(y, x) = mask(x, y) ? 255 : 0;
+  cv::Mat padded;
+  cv::copyMakeBorder(bin, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::Mat dt_padded, dt;
+  cv::distanceTransform(padded, dt_padded, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  dt = dt_padded(cv::Rect(1, 1, W, H));
+
+  std::vector<Sample> samples;
+  {
+    const std::vector<Contour> contours = find_contours(mask);
+    int id = 0;
+    for (const Contour& c : contours) {
+      if (c.points.size() < 8) continue;
+      append_smoothed(c.points, o.smoothing_px, mask, id++, samples);
+    }
+  }
+  result.contour_points = static_cast<int>(samples.size());
+  if (samples.empty()) return result;
+
+  double dt_max = 0.0;
+  cv::minMaxLoc(dt, nullptr, &dt_max);
+  const double cos_max = std::cos(o.max_chord_angle_deg * M_PI / 180.0);
+  const double max_chord = 2.0 * (dt_max / cos_max + 1.0);
+
+  // Uniform grid over the samples.
+  const double cell = std::max(4.0, max_chord / 2.0);
+  const int gw = static_cast<int>(std::ceil(W / cell)) + 1, gh = static_cast<int>(std::ceil(H / cell)) + 1;
+  std::vector<std::vector<int>> grid(static_cast<std::size_t>(gw) * static_cast<std::size_t>(gh));
+  const auto cell_of = [&](const Vector2d& p, int& cx, int& cy) {
+    cx = std::clamp(static_cast<int>(std::floor(p.x() / cell)), 0, gw - 1);
+    cy = std::clamp(static_cast<int>(std::floor(p.y() / cell)), 0, gh - 1);
+  };
+  for (int i = 0; i < static_cast<int>(samples.size()); ++i) {
+    int cx = 0, cy = 0;
+    cell_of(samples[static_cast<std::size_t>(i)].p, cx, cy);
+    grid[static_cast<std::size_t>(cy) * gw + cx].push_back(i);
+  }
+  const auto inside_chord = [&](const Vector2d& a, const Vector2d& b) {
+    const double len = (b - a).norm();
+    const int steps = std::max(1, static_cast<int>(std::ceil(len)));
+    for (int s = 1; s < steps; ++s) {
+      const Vector2d q = a + (b - a) * (static_cast<double>(s) / steps);
+      if (!mask.at_or(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())), 0)) return false;
+    }
+    return true;
+  };
+
+  // 1. SLS pairs: roots of psi(b) = (n_a + n_b) . (b - a) on contour segments near a.
+  const int span = static_cast<int>(std::ceil(max_chord / cell));
+  for (int ia = 0; ia < static_cast<int>(samples.size()); ++ia) {
+    const Sample& A = samples[static_cast<std::size_t>(ia)];
+    int cx = 0, cy = 0;
+    cell_of(A.p, cx, cy);
+    for (int gy = std::max(0, cy - span); gy <= std::min(gh - 1, cy + span); ++gy)
+      for (int gx = std::max(0, cx - span); gx <= std::min(gw - 1, cx + span); ++gx)
+        for (int j : grid[static_cast<std::size_t>(gy) * gw + gx]) {
+          if (j <= ia) continue;  // each unordered pair once
+          const Sample& B0 = samples[static_cast<std::size_t>(j)];
+          const Sample& B1 = samples[static_cast<std::size_t>(B0.next)];
+          const Vector2d d0 = B0.p - A.p, d1 = B1.p - A.p;
+          const double l0 = d0.norm();
+          if (l0 < 2.0 || l0 > max_chord) continue;
+          const double psi0 = (A.n + B0.n).dot(d0), psi1 = (A.n + B1.n).dot(d1);
+          if ((psi0 > 0) == (psi1 > 0) && psi0 != 0.0) continue;
+          const double t = (psi0 == psi1) ? 0.0 : psi0 / (psi0 - psi1);
+          if (t < 0.0 || t > 1.0) continue;
+          const Vector2d b = B0.p + t * (B1.p - B0.p);
+          Vector2d nb = B0.n + t * (B1.n - B0.n);
+          if (nb.norm() < 1e-9) continue;
+          nb.normalize();
+          const Vector2d ab = b - A.p;
+          const double len = ab.norm();
+          if (len < 2.0) continue;
+          const Vector2d u = ab / len;
+          if (u.dot(A.n) < cos_max || -u.dot(nb) < cos_max) continue;
+          const Vector2d p = 0.5 * (A.p + b);
+          const double thick = bilinear(dt, p);
+          if (thick < o.min_thickness_px) continue;
+          if (0.5 * len > thick / cos_max + 1.0) continue;
+          if (!inside_chord(A.p, b)) continue;
+          SymmetryPoint s;
+          s.position = p;
+          s.a = A.p;
+          s.b = b;
+          const Vector2d dn = A.n - nb;
+          s.axis = Vector2d(-dn.y(), dn.x()).normalized();
+          s.thickness_px = thick;
+          result.points.push_back(s);
+        }
+  }
+
+  // 2. Eq. 4.4: the chord meets no other SLS point (thickest SLS point per pixel).
+  render::FloatImage sls(W, H, 0.0F);
+  for (const SymmetryPoint& s : result.points) {
+    const int x = static_cast<int>(std::floor(s.position.x())), y = static_cast<int>(std::floor(s.position.y()));
+    if (sls.contains(x, y)) sls(x, y) = std::max(sls(x, y), static_cast<float>(s.thickness_px));
+  }
+  for (SymmetryPoint& s : result.points) {
+    const double len = (s.b - s.a).norm();
+    const int steps = std::max(2, static_cast<int>(std::ceil(2.0 * len)));
+    bool unique = true, free = true;
+    int last_x = -1, last_y = -1;
+    for (int k = 0; k <= steps && (unique || free); ++k) {
+      const Vector2d q = s.a + (s.b - s.a) * (static_cast<double>(k) / steps);
+      const int x = static_cast<int>(std::floor(q.x())), y = static_cast<int>(std::floor(q.y()));
+      if (x == last_x && y == last_y) continue;
+      last_x = x;
+      last_y = y;
+      if (!sls.contains(x, y)) continue;
+      const Vector2d centre(x + 0.5, y + 0.5);
+      if ((centre - s.position).norm() > o.same_point_px &&
+          sls(x, y) > 0.0F && sls(x, y) >= o.competitor_thickness_ratio * s.thickness_px)
+        unique = false;
+      if (!layers.empty()) {
+        const double from_end = std::min((q - s.a).norm(), (q - s.b).norm());
+        if (from_end >= o.phi_margin_px && layers(x, y) > o.max_layers) free = false;
+      }
+    }
+    s.unique = unique;
+    s.occlusion_free = free;
+  }
+  return result;
+}
+
+}  // namespace polyskel::skeleton
