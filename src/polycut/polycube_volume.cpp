@@ -11,6 +11,8 @@ void PolycubeVolumeOptions::validate() const {
   tet_meshing.validate();
   positioning.validate();
   surface_map.validate();
+  quantization.validate();
+  hex_meshing.validate();
 }
 
 PolycubeVolumeResult run_polycube_volume(const TriMesh& surface, const Labeling& labeling,
@@ -48,12 +50,32 @@ PolycubeVolumeResult run_polycube_volume(const TriMesh& surface, const Labeling&
   result.n_polycube_edges = map.n_polycube_edges;
   result.n_degenerate_polycube_edges = map.n_degenerate_polycube_edges;
   const double diagonal = geometry::bounding_box(surface.V).diagonal();
+  result.input_diagonal = diagonal;
   result.planarity_residual_rel = diagonal > 0.0 ? map.planarity_residual / diagonal : 0.0;
   result.n_inverted_tets = map.n_inverted_tets;
   result.n_flipped_faces = map.n_flipped_faces;
   result.normal_deviation_input_deg = positioned.normal_deviation_input_deg;
   result.normal_deviation_deformed_deg = positioned.normal_deviation_deformed_deg;
   result.normal_deviation_soft_deg = positioned.normal_deviation_soft_deg;
+  result.distortion = map_distortion(surface, result.polycube.V);
+  if (!options.build_hex_mesh) return result;
+
+  timer.reset();
+  report_progress(progress, "quantisation", 0.0);
+  result.quantized = quantize_polycube(result.polycube_tets, surface.F, labeling, result.planes, options.quantization);
+  result.times.emplace_back("quantisation", timer.seconds());
+  timer.reset();
+  report_progress(progress, "hex meshing", 0.0);
+  result.hex = build_hex_mesh(result.tets, result.quantized.V, surface.n_vertices(), options.hex_meshing);
+  result.times.emplace_back("hex meshing", timer.seconds());
+  timer.reset();
+  result.hex_scaled_jacobian = hex_scaled_jacobians(result.hex.hexes);
+  result.hex_quality = scaled_jacobian_stats(result.hex_scaled_jacobian);
+  result.hausdorff = hausdorff_distance(surface, result.hex.hexes.V, result.hex.boundary_quads);
+  result.hausdorff_rel = diagonal > 0.0 ? result.hausdorff.symmetric() / diagonal : 0.0;
+  result.times.emplace_back("hex metrics", timer.seconds());
+  result.has_hex = true;
+  report_progress(progress, "hex meshing", 1.0);
   return result;
 }
 

@@ -21,7 +21,7 @@ TEST(PolycubeVolume, l_block_pipeline_gives_an_exact_polycube_and_a_valid_map) {
   EXPECT_EQ(result.n_flipped_faces, 0);
   EXPECT_EQ(result.polycube.F, shape.mesh.F);  // same connectivity: the vertex correspondence is the map
   EXPECT_EQ(result.polycube_tets.T, result.tets.T);
-  EXPECT_EQ(result.times.size(), 3u);
+  EXPECT_EQ(result.times.size(), 6u);  // tets, positioning, map, quantisation, hexes, hex metrics
 }
 
 TEST(PolycubeVolume, same_result_with_one_and_two_threads) {

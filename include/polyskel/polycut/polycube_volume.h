@@ -3,12 +3,16 @@
 /// @file
 /// Pipeline header of the volumetric half of PolyCut (thesis §2.4.3 deformation, §2.5): from a
 /// closed surface and a valid polycube labelling to the tet mesh, the exact PolyCube and the
-/// map onto it. (Quantisation and the hex mesh, §2.5 / Fig. 2.15, are not implemented yet.)
+/// map onto it, then (optionally) the quantised PolyCube and the hex mesh (§2.5, Fig. 2.15).
 ///
-/// References: see tet_meshing.h, polycube_deformation.h, polycube_positioning.h, surface_map.h.
+/// References: see tet_meshing.h, polycube_deformation.h, polycube_positioning.h, surface_map.h,
+/// polycube_quantization.h, hex_meshing.h, hex_quality.h, map_distortion.h.
 
 #include "polyskel/core/progress.h"
 #include "polyskel/core/timer.h"
+#include "polyskel/polycut/hex_meshing.h"
+#include "polyskel/polycut/hex_quality.h"
+#include "polyskel/polycut/map_distortion.h"
 #include "polyskel/polycut/surface_map.h"
 
 namespace polyskel::polycut {
@@ -17,6 +21,10 @@ struct PolycubeVolumeOptions {
   TetMeshingOptions tet_meshing;
   PolycubePositioningOptions positioning;
   SurfaceMapOptions surface_map;
+  PolycubeQuantizationOptions quantization;
+  HexMeshingOptions hex_meshing;
+  /// false: stop after the PolyCube and its map (no quantisation, hex mesh nor hex metrics).
+  bool build_hex_mesh = true;
   /// @throws InvalidInputError naming the field.
   void validate() const;
 };
@@ -37,10 +45,20 @@ struct PolycubeVolumeResult {
   double normal_deviation_input_deg = 0.0;
   double normal_deviation_deformed_deg = 0.0;
   double normal_deviation_soft_deg = 0.0;
-  StageTimes times;                      ///< "tet meshing", "positioning", "surface map"
+  MapDistortion distortion;              ///< of the surface map input -> PolyCube
+  // Hex stage (build_hex_mesh):
+  bool has_hex = false;
+  PolycubeQuantizationResult quantized;  ///< grid-unit PolyCube (V), hex size, plane integers
+  HexMeshingResult hex;                  ///< the hex mesh on the input, its boundary quads
+  Eigen::VectorXd hex_scaled_jacobian;   ///< per hex
+  ScaledJacobianStats hex_quality;
+  HausdorffDistance hausdorff;           ///< hex boundary vs input (absolute)
+  double hausdorff_rel = 0.0;            ///< hausdorff.symmetric() / input bbox diagonal
+  double input_diagonal = 0.0;           ///< bounding-box diagonal of the input surface
+  StageTimes times;  ///< "tet meshing", "positioning", "surface map", "quantisation", "hex meshing", "hex metrics"
 };
 
-/// Runs tet meshing, positioning and the surface map.
+/// Runs tet meshing, positioning and the surface map; then quantisation and the hex mesh.
 /// @pre surface closed, manifold, outward oriented, not self-intersecting; labeling a valid
 ///   polycube labelling of it (one label per triangle, labeling.h).
 /// @throws InvalidInputError, TopologyError (self-intersection), SolverError.

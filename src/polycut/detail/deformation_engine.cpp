@@ -3,7 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
-#include <Eigen/SparseCholesky>
+#include <cholmod.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -49,30 +49,100 @@ Eigen::MatrixX2i unique_tet_edges(const Eigen::Matrix<int, Eigen::Dynamic, 4>& T
   return edges;
 }
 
-// === SpdSolver
+// === SpdSolver (CHOLMOD, supernodal LL^T)
 
 struct SpdSolver::Impl {
-  Eigen::SimplicialLDLT<SparseMatrix> ldlt;
+  cholmod_common common{};
+  cholmod_factor* factor = nullptr;
+  // Pattern of the analysed matrix (lower triangle), to decide whether a symbolic analysis can be reused.
+  std::vector<int> outer, inner;
+  Impl() {
+    cholmod_start(&common);
+    common.print = 0;
+    common.error_handler = nullptr;
+    common.supernodal = CHOLMOD_AUTO;
+  }
+  ~Impl() {
+    if (factor) cholmod_free_factor(&factor, &common);
+    cholmod_finish(&common);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
 };
 SpdSolver::SpdSolver() : impl_(std::make_unique<Impl>()) {}
 SpdSolver::~SpdSolver() = default;
 SpdSolver::SpdSolver(SpdSolver&&) noexcept = default;
 SpdSolver& SpdSolver::operator=(SpdSolver&&) noexcept = default;
 
-void SpdSolver::factorize(const SparseMatrix& A, const char* what) {
+namespace {
+
+/// CHOLMOD view (no copy) of a compressed lower-triangular matrix.
+cholmod_sparse cholmod_view(SparseMatrix& lower) {
+  cholmod_sparse view{};
+  view.nrow = static_cast<size_t>(lower.rows());
+  view.ncol = static_cast<size_t>(lower.cols());
+  view.nzmax = static_cast<size_t>(lower.nonZeros());
+  view.p = lower.outerIndexPtr();
+  view.i = lower.innerIndexPtr();
+  view.x = lower.valuePtr();
+  view.stype = -1;  // symmetric, lower triangle stored
+  view.itype = CHOLMOD_INT;
+  view.xtype = CHOLMOD_REAL;
+  view.dtype = CHOLMOD_DOUBLE;
+  view.sorted = 1;
+  view.packed = 1;
+  return view;
+}
+
+}  // namespace
+
+void SpdSolver::factorize(const SparseMatrix& A, const char* what, const SpdSolver* same_pattern) {
   const Timer timer;
-  impl_->ldlt.compute(A);
-  logger().debug("factorised {} ({} x {}, {} nonzeros) in {:.3f} s", what, A.rows(), A.cols(), A.nonZeros(), timer.seconds());
-  if (impl_->ldlt.info() != Eigen::Success)
-    throw SolverError(fmt::format("sparse Cholesky factorisation failed ({})", what));
-  // LDLT succeeds on semi-definite matrices too; a non-positive pivot means a singular system
-  // (e.g. a mesh component without any constraint).
-  if (impl_->ldlt.vectorD().minCoeff() <= 0.0)
+  SparseMatrix lower = A.triangularView<Eigen::Lower>();
+  lower.makeCompressed();
+  cholmod_sparse view = cholmod_view(lower);
+  Impl& impl = *impl_;
+  const std::vector<int> outer(lower.outerIndexPtr(), lower.outerIndexPtr() + lower.outerSize() + 1);
+  const std::vector<int> inner(lower.innerIndexPtr(), lower.innerIndexPtr() + lower.nonZeros());
+  bool analysed = false;
+  if (impl.factor && impl.outer == outer && impl.inner == inner) {
+    analysed = true;  // refactorise with the existing symbolic analysis
+  } else {
+    if (impl.factor) cholmod_free_factor(&impl.factor, &impl.common);
+    const Impl* source = same_pattern ? same_pattern->impl_.get() : nullptr;
+    if (source && source->factor && source->outer == outer && source->inner == inner) {
+      impl.factor = cholmod_copy_factor(source->factor, &impl.common);
+      analysed = impl.factor != nullptr;
+    }
+    if (!analysed) impl.factor = cholmod_analyze(&view, &impl.common);
+    if (!impl.factor) throw SolverError(fmt::format("sparse Cholesky analysis failed ({})", what));
+    impl.outer = outer;
+    impl.inner = inner;
+  }
+  const int ok = cholmod_factorize(&view, impl.factor, &impl.common);
+  logger().debug("factorised {} ({} x {}, {} nonzeros{}) in {:.3f} s", what, A.rows(), A.cols(), A.nonZeros(),
+                 analysed ? ", symbolic analysis reused" : "", timer.seconds());
+  if (!ok || impl.common.status == CHOLMOD_NOT_POSDEF || impl.factor->minor < impl.factor->n)
     throw SolverError(fmt::format("singular system ({}): a component without constraints?", what));
+  if (impl.common.status < CHOLMOD_OK) throw SolverError(fmt::format("sparse Cholesky factorisation failed ({})", what));
 }
 
 Eigen::MatrixXd SpdSolver::solve(const Eigen::MatrixXd& B) const {
-  Eigen::MatrixXd X = impl_->ldlt.solve(B);
+  Impl& impl = *impl_;
+  if (!impl.factor) throw SolverError("sparse solve before factorisation");
+  Eigen::MatrixXd rhs = B;
+  cholmod_dense view{};
+  view.nrow = static_cast<size_t>(rhs.rows());
+  view.ncol = static_cast<size_t>(rhs.cols());
+  view.nzmax = static_cast<size_t>(rhs.size());
+  view.d = static_cast<size_t>(rhs.rows());
+  view.x = rhs.data();
+  view.xtype = CHOLMOD_REAL;
+  view.dtype = CHOLMOD_DOUBLE;
+  cholmod_dense* x = cholmod_solve(CHOLMOD_A, impl.factor, &view, &impl.common);
+  if (!x) throw SolverError("sparse solve failed");
+  Eigen::MatrixXd X = Eigen::Map<const Eigen::MatrixXd>(static_cast<const double*>(x->x), rhs.rows(), rhs.cols());
+  cholmod_free_dense(&x, &impl.common);
   if (!X.allFinite()) throw SolverError("sparse solve produced non-finite values");
   return X;
 }

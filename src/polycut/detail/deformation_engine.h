@@ -24,7 +24,10 @@ void check_volume_inputs(const TriMesh& surface, const TetMeshingResult& volume)
 /// Unique undirected edges (first < second, lexicographic order) of a tet mesh.
 Eigen::MatrixX2i unique_tet_edges(const Eigen::Matrix<int, Eigen::Dynamic, 4>& T);
 
-/// Sparse symmetric positive definite solver: factorise once, solve many right-hand sides.
+/// Sparse symmetric positive definite solver (CHOLMOD supernodal Cholesky): factorise once,
+/// solve many right-hand sides. The symbolic analysis (fill-reducing ordering, supernodes) is kept
+/// and reused when a matrix of the same pattern is factorised again, here or in `same_pattern`.
+/// Not thread-safe per object (one CHOLMOD workspace per solver); distinct solvers may run concurrently.
 class SpdSolver {
  public:
   SpdSolver();
@@ -32,7 +35,7 @@ class SpdSolver {
   SpdSolver(SpdSolver&&) noexcept;
   SpdSolver& operator=(SpdSolver&&) noexcept;
   /// @throws SolverError naming `what` when A is not numerically positive definite.
-  void factorize(const Eigen::SparseMatrix<double>& A, const char* what);
+  void factorize(const Eigen::SparseMatrix<double>& A, const char* what, const SpdSolver* same_pattern = nullptr);
   [[nodiscard]] Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
 
  private:

@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file
+/// The PolyCube hex mesh (thesis §2.5, Fig. 2.15): the unit cells of the quantised PolyCube
+/// (polycube_quantization.h) mapped back onto the input through the volumetric map. Each grid
+/// vertex is located in a tet of the quantised PolyCube tet mesh and sent to the same barycentric
+/// combination of that tet's input positions (the inverse of the piecewise-linear tet map).
+/// Grid vertices on the PolyCube surface lie on a PolyCube triangle, so they land on the
+/// corresponding input triangle: the hex boundary is on the input surface.
+///
+/// References:
+///  - Thesis (Livesu), §2.5 and Fig. 2.15 (hex meshes from PolyCut PolyCubes).
+///  - J. Gregson, A. Sheffer, E. Zhang, "All-hex mesh generation via volumetric PolyCube
+///    deformation", CGF 30(5), 2011 (the grid-and-map-back construction).
+///
+/// Deviation: the thesis remeshes the PolyCube and slides the result on the input to lower the
+/// distortion before meshing; here the map is used as computed (no sliding, no hex smoothing).
+
+#include "polyskel/polycut/polycube_quantization.h"
+
+namespace polyskel::polycut {
+
+using QuadMatrix = Eigen::Matrix<int, Eigen::Dynamic, 4>;
+
+struct HexMeshingOptions {
+  /// Barycentric tolerance of the point location (grid units are O(1), tets much larger than it).
+  double location_tolerance = 1e-9;
+  /// @throws InvalidInputError naming the field.
+  void validate() const;
+};
+
+struct HexMeshingResult {
+  HexMesh hexes;              ///< on the input (VTK/MEDIT corner order, positively oriented when the map is)
+  Eigen::MatrixX3d grid_V;    ///< the same vertices in the quantised PolyCube (grid units, integers)
+  QuadMatrix boundary_quads;  ///< faces used by one hex, outward (right-hand rule)
+  int n_unlocated_vertices = 0;  ///< grid vertices found in no tet (clamped to the nearest candidate)
+};
+
+/// `input_tets`: the tet mesh of the input (positions on the input); `quantized`: the same tets'
+/// vertices in the quantised PolyCube (quantize_polycube's V); `n_surface_vertices`: the first
+/// rows that are surface vertices.
+/// @throws InvalidInputError on mismatched sizes or options; SolverError when no cell is inside.
+HexMeshingResult build_hex_mesh(const TetMesh& input_tets, const Eigen::MatrixX3d& quantized, int n_surface_vertices,
+                                const HexMeshingOptions& options = {});
+
+}  // namespace polyskel::polycut

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file
+/// Distortion of a piecewise-linear surface map (input -> PolyCube, same connectivity), as in
+/// the thesis' Table 2.1 and Fig. 2.14. Per triangle, s1 >= s2 are the singular values of the
+/// map's Jacobian (input -> PolyCube) after scaling the PolyCube to the input's total area:
+///  - angle distortion [THCM04]: area-weighted mean of (s1/s2 + s2/s1) / 2;
+///  - area distortion [THCM04]: area-weighted mean of (s1 s2 + 1/(s1 s2)) / 2;
+///  - stretch [PH03]: the L2 stretch efficiency 1 / sqrt(sum A (1/s1^2 + 1/s2^2)/2 / sum A) of the
+///    inverse map (PolyCube -> input), A the input triangle areas.
+/// The optimum is 1 for all three (angles and stretch >= 1 resp. <= 1).
+///
+/// References:
+///  - [THCM04] M. Tarini, K. Hormann, P. Cignoni, C. Montani, "PolyCube-Maps", SIGGRAPH 2004.
+///  - [PH03] E. Praun, H. Hoppe, "Spherical parametrization and remeshing", SIGGRAPH 2003 (after
+///    P. Sander et al., "Texture mapping progressive meshes", SIGGRAPH 2001, for L2 stretch).
+
+#include "polyskel/core/types.h"
+
+namespace polyskel::polycut {
+
+struct MapDistortion {
+  double angle = 1.0;
+  double area = 1.0;
+  double stretch = 1.0;
+  int n_degenerate = 0;  ///< triangles of zero area on either side or flipped (excluded; counted)
+};
+
+/// `mapped`: positions of `surface`'s vertices under the map (same connectivity).
+MapDistortion map_distortion(const TriMesh& surface, const Eigen::MatrixX3d& mapped);
+
+}  // namespace polyskel::polycut

@@ -1,0 +1,229 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/polycut/hex_meshing.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/LU>
+
+#include "polyskel/core/error.h"
+#include "polyskel/core/log.h"
+
+namespace polyskel::polycut {
+
+void HexMeshingOptions::validate() const {
+  if (!(location_tolerance >= 0.0) || !std::isfinite(location_tolerance))
+    throw InvalidInputError("HexMeshingOptions.location_tolerance must be >= 0");
+}
+
+namespace {
+
+using TetMatrix = Eigen::Matrix<int, Eigen::Dynamic, 4>;
+
+/// Uniform bins of the integer grid: bin (i, j, k) = cell [i, i+1] x [j, j+1] x [k, k+1], listing
+/// the tets whose bounding box meets it.
+class TetBins {
+ public:
+  TetBins(const Eigen::MatrixX3d& Q, const TetMatrix& T) : Q_(Q), T_(T) {
+    lo_ = Eigen::Vector3i::Constant(std::numeric_limits<int>::max());
+    Eigen::Vector3i hi = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());
+    for (Eigen::Index v = 0; v < Q.rows(); ++v)
+      for (int a = 0; a < 3; ++a) {
+        lo_(a) = std::min(lo_(a), static_cast<int>(std::floor(Q(v, a))) - 1);
+        hi(a) = std::max(hi(a), static_cast<int>(std::floor(Q(v, a))) + 1);
+      }
+    size_ = hi - lo_ + Eigen::Vector3i::Ones();
+    std::vector<int> count(static_cast<size_t>(size_.prod()) + 1, 0);
+    auto for_each_bin = [&](int t, auto&& visit) {
+      Eigen::Vector3i a = Eigen::Vector3i::Constant(std::numeric_limits<int>::max());
+      Eigen::Vector3i b = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());
+      for (int c = 0; c < 4; ++c)
+        for (int d = 0; d < 3; ++d) {
+          const double x = Q(T(t, c), d);
+          a(d) = std::min(a(d), static_cast<int>(std::floor(x)));
+          b(d) = std::max(b(d), static_cast<int>(std::floor(x)));
+        }
+      for (int i = a(0); i <= b(0); ++i)
+        for (int j = a(1); j <= b(1); ++j)
+          for (int k = a(2); k <= b(2); ++k) visit(bin(i, j, k));
+    };
+    for (int t = 0; t < T.rows(); ++t) for_each_bin(t, [&](size_t b) { ++count[b + 1]; });
+    for (size_t b = 1; b < count.size(); ++b) count[b] += count[b - 1];
+    start_ = count;
+    items_.resize(static_cast<size_t>(count.back()));
+    for (int t = 0; t < T.rows(); ++t) for_each_bin(t, [&](size_t b) { items_[static_cast<size_t>(count[b]++)] = t; });
+  }
+
+  [[nodiscard]] const Eigen::Vector3i& lo() const { return lo_; }
+  [[nodiscard]] const Eigen::Vector3i& size() const { return size_; }
+
+  /// Tet containing p (largest smallest barycentric coordinate) and its barycentric coordinates.
+  std::pair<int, Eigen::Vector4d> locate(const Vec3& p) const {
+    const int i = static_cast<int>(std::floor(p(0))), j = static_cast<int>(std::floor(p(1))),
+              k = static_cast<int>(std::floor(p(2)));
+    int best = -1;
+    Eigen::Vector4d best_bary = Eigen::Vector4d::Zero();
+    double best_min = -std::numeric_limits<double>::infinity();
+    if (!inside(i, j, k)) return {best, best_bary};
+    const size_t b = bin(i, j, k);
+    for (int s = start_[b]; s < start_[b + 1]; ++s) {
+      const int t = items_[static_cast<size_t>(s)];
+      const Vec3 a = Q_.row(T_(t, 0)).transpose();
+      Eigen::Matrix3d M;
+      for (int c = 0; c < 3; ++c) M.col(c) = Q_.row(T_(t, c + 1)).transpose() - a;
+      const double det = M.determinant();
+      if (!(det > 0.0)) continue;  // inverted or flat tet: not a usable chart of the map
+      const Vec3 l = M.inverse() * (p - a);
+      const Eigen::Vector4d bary(1.0 - l.sum(), l(0), l(1), l(2));
+      const double m = bary.minCoeff();
+      if (m > best_min) {
+        best_min = m;
+        best = t;
+        best_bary = bary;
+      }
+    }
+    return {best, best_bary};
+  }
+
+ private:
+  [[nodiscard]] bool inside(int i, int j, int k) const {
+    return i >= lo_(0) && j >= lo_(1) && k >= lo_(2) && i < lo_(0) + size_(0) && j < lo_(1) + size_(1) &&
+           k < lo_(2) + size_(2);
+  }
+  [[nodiscard]] size_t bin(int i, int j, int k) const {
+    return static_cast<size_t>(((k - lo_(2)) * size_(1) + (j - lo_(1))) * size_(0) + (i - lo_(0)));
+  }
+  const Eigen::MatrixX3d& Q_;
+  const TetMatrix& T_;
+  Eigen::Vector3i lo_, size_;
+  std::vector<int> start_, items_;
+};
+
+// VTK/MEDIT hex corners as offsets of the cell's lowest corner.
+constexpr std::array<std::array<int, 3>, 8> kCorner = {{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
+                                                         {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}}};
+// Faces of a hex, outward by the right-hand rule for a positively oriented hex.
+constexpr std::array<std::array<int, 4>, 6> kHexFace = {{{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                                          {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}}};
+
+}  // namespace
+
+HexMeshingResult build_hex_mesh(const TetMesh& input_tets, const Eigen::MatrixX3d& quantized, int n_surface_vertices,
+                                const HexMeshingOptions& options) {
+  options.validate();
+  if (quantized.rows() != input_tets.V.rows() || input_tets.T.rows() == 0)
+    throw InvalidInputError("build_hex_mesh: the quantised PolyCube is not of this tet mesh");
+  if (n_surface_vertices <= 0 || n_surface_vertices > input_tets.V.rows())
+    throw InvalidInputError("build_hex_mesh: bad number of surface vertices");
+  const TetBins bins(quantized, input_tets.T);
+  const Eigen::Vector3i lo = bins.lo(), size = bins.size();
+  const double tol = options.location_tolerance;
+
+  // Cells: inside when their centre is (each cell is entirely inside or outside).
+  const auto n_cells = static_cast<int>(size.prod());
+  std::vector<char> inside(static_cast<size_t>(n_cells), 0);
+  tbb::parallel_for(0, n_cells, [&](int c) {
+    const int i = c % size(0), j = (c / size(0)) % size(1), k = c / (size(0) * size(1));
+    const Vec3 centre(lo(0) + i + 0.5, lo(1) + j + 0.5, lo(2) + k + 0.5);
+    const auto [t, bary] = bins.locate(centre);
+    inside[static_cast<size_t>(c)] = t >= 0 && bary.minCoeff() >= -tol ? 1 : 0;
+  });
+
+  // Grid vertices of the inside cells, numbered in cell order.
+  HexMeshingResult result;
+  std::unordered_map<long long, int> vertex_of_point;
+  std::vector<Eigen::Vector3i> points;
+  std::vector<std::array<int, 8>> hexes;
+  const long long sx = size(0) + 1, sy = size(1) + 1;
+  for (int c = 0; c < n_cells; ++c) {
+    if (!inside[static_cast<size_t>(c)]) continue;
+    const int i = c % size(0), j = (c / size(0)) % size(1), k = c / (size(0) * size(1));
+    std::array<int, 8> hex{};
+    for (int corner = 0; corner < 8; ++corner) {
+      const Eigen::Vector3i p(i + kCorner[static_cast<size_t>(corner)][0], j + kCorner[static_cast<size_t>(corner)][1],
+                              k + kCorner[static_cast<size_t>(corner)][2]);
+      const long long key = (static_cast<long long>(p(2)) * sy + p(1)) * sx + p(0);
+      const auto [it, added] = vertex_of_point.try_emplace(key, static_cast<int>(points.size()));
+      if (added) points.push_back(p + lo);
+      hex[static_cast<size_t>(corner)] = it->second;
+    }
+    hexes.push_back(hex);
+  }
+  if (hexes.empty()) throw SolverError("hex meshing: no grid cell inside the quantised PolyCube (hex size too large?)");
+
+  // Boundary quads: faces of one hex only.
+  std::unordered_map<std::string, std::pair<int, int>> face_use;  // sorted key -> (count, hex*6+face)
+  face_use.reserve(hexes.size() * 6);
+  for (size_t h = 0; h < hexes.size(); ++h)
+    for (int f = 0; f < 6; ++f) {
+      std::array<int, 4> q{};
+      for (int c = 0; c < 4; ++c) q[static_cast<size_t>(c)] = hexes[h][static_cast<size_t>(kHexFace[static_cast<size_t>(f)][static_cast<size_t>(c)])];
+      std::sort(q.begin(), q.end());
+      const std::string key(reinterpret_cast<const char*>(q.data()), sizeof(q));
+      auto& entry = face_use[key];
+      ++entry.first;
+      entry.second = static_cast<int>(h) * 6 + f;
+    }
+  std::vector<std::array<int, 4>> quads;
+  std::vector<char> on_boundary(points.size(), 0);
+  for (const auto& [key, use] : face_use) {
+    if (use.first != 1) continue;
+    const auto h = static_cast<size_t>(use.second / 6);
+    const auto f = static_cast<size_t>(use.second % 6);
+    std::array<int, 4> q{};
+    for (size_t c = 0; c < 4; ++c) {
+      q[c] = hexes[h][static_cast<size_t>(kHexFace[f][c])];
+      on_boundary[static_cast<size_t>(q[c])] = 1;
+    }
+    quads.push_back(q);
+  }
+  std::sort(quads.begin(), quads.end());
+
+  // Map every grid vertex back through the tet map.
+  const auto n_points = static_cast<int>(points.size());
+  result.grid_V.resize(n_points, 3);
+  result.hexes.V.resize(n_points, 3);
+  std::vector<char> unlocated(points.size(), 0);
+  tbb::parallel_for(0, n_points, [&](int v) {
+    const Vec3 p = points[static_cast<size_t>(v)].cast<double>();
+    result.grid_V.row(v) = p.transpose();
+    auto [t, bary] = bins.locate(p);
+    if (t < 0) {
+      unlocated[static_cast<size_t>(v)] = 1;
+      result.hexes.V.row(v) = Eigen::RowVector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+      return;
+    }
+    if (bary.minCoeff() < -tol) unlocated[static_cast<size_t>(v)] = 1;
+    bary = bary.cwiseMax(0.0);
+    if (on_boundary[static_cast<size_t>(v)]) {
+      // On the PolyCube surface: keep the weights of the surface vertices only (the others are
+      // zero up to round-off), so the point lies exactly on an input triangle, edge or vertex.
+      for (int c = 0; c < 4; ++c)
+        if (input_tets.T(t, c) >= n_surface_vertices && bary.sum() - bary(c) > 0.0) bary(c) = 0.0;
+    }
+    bary /= bary.sum();
+    Vec3 x = Vec3::Zero();
+    for (int c = 0; c < 4; ++c) x += bary(c) * input_tets.V.row(input_tets.T(t, c)).transpose();
+    result.hexes.V.row(v) = x.transpose();
+  });
+  for (char u : unlocated) result.n_unlocated_vertices += u;
+  if (!result.hexes.V.allFinite())
+    throw SolverError("hex meshing: a grid vertex lies in no tet of the quantised PolyCube");
+  result.hexes.H.resize(static_cast<Eigen::Index>(hexes.size()), 8);
+  for (size_t h = 0; h < hexes.size(); ++h)
+    for (int c = 0; c < 8; ++c) result.hexes.H(static_cast<Eigen::Index>(h), c) = hexes[h][static_cast<size_t>(c)];
+  result.boundary_quads.resize(static_cast<Eigen::Index>(quads.size()), 4);
+  for (size_t q = 0; q < quads.size(); ++q)
+    for (int c = 0; c < 4; ++c) result.boundary_quads(static_cast<Eigen::Index>(q), c) = quads[q][static_cast<size_t>(c)];
+  logger().debug("hex meshing: {} hexes, {} vertices, {} boundary quads, {} unlocated vertices", hexes.size(),
+                 n_points, quads.size(), result.n_unlocated_vertices);
+  return result;
+}
+
+}  // namespace polyskel::polycut
