@@ -24,6 +24,7 @@ void AccurateSkeletonOptions::validate() const {
   const auto fail = [](const std::string& what) { throw InvalidInputError("accurate skeleton: " + what); };
   if (resolution < 32 || resolution > 8192) fail(fmt::format("resolution must be in [32, 8192] (got {})", resolution));
   if (!(margin >= 0.0 && margin <= 0.4)) fail(fmt::format("margin must be in [0, 0.4] (got {})", margin));
+  if (!(phi_merge_px >= 0.0)) fail(fmt::format("phi_merge_px must be >= 0 (got {})", phi_merge_px));
   if (!(step_deg > 0.0 && step_deg <= 90.0)) fail(fmt::format("step_deg must be in (0, 90] (got {})", step_deg));
   if (!(sweep_deg >= step_deg && sweep_deg <= 360.0)) fail(fmt::format("sweep_deg must be in [step_deg, 360] (got {})", sweep_deg));
   if (sequences < 1 || sequences > 3) fail(fmt::format("sequences must be 1, 2 or 3 (got {})", sequences));
@@ -42,6 +43,7 @@ void AccurateSkeletonOptions::validate() const {
   if (!(loop_length > 0.0)) fail("loop_length must be > 0");
   if (!(prune_length >= 0.0)) fail("prune_length must be >= 0");
   if (!(bridge_length >= 0.0)) fail("bridge_length must be >= 0");
+  if (!(gap_length >= 0.0)) fail("gap_length must be >= 0");
   if (smoothing_iterations < 0 || smoothing_iterations > 1000) fail("smoothing_iterations must be in [0, 1000]");
 }
 
@@ -124,18 +126,33 @@ struct UnionFind {
 // ---------------------------------------------------------------- per-view analysis
 struct ViewData {
   std::vector<RowSample> samples;
-  long long sls = 0, kept = 0;
+  long long sls = 0, kept = 0, unique = 0, free = 0;
 };
 
 ViewData analyse_view(const TriMesh& shape, const OrthoCamera& cam, int view, const AccurateSkeletonOptions& o) {
-  render::RasterOptions ro;
-  ro.coverage = true;
-  ro.layer_count = true;
-  const render::RasterBuffers buf = render::rasterize(shape, cam, ro);
+  // Coverage and Phi from every crossing depth: layers closer in depth than phi_merge_px
+  // pixels count as one sheet (see the header).
+  const std::vector<std::vector<float>> layers = render::render_depth_layers(shape, cam);
+  render::RasterBuffers buf;
+  buf.coverage = render::MaskImage(cam.width, cam.height, 0);
+  buf.layers = render::LayerImage(cam.width, cam.height, 0);
+  const float merge = static_cast<float>(o.phi_merge_px * cam.pixel_size);
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const std::vector<float>& d = layers[i];
+    if (d.empty()) continue;
+    buf.coverage.pixels[i] = 1;
+    int sheets = 1;
+    for (std::size_t k = 1; k < d.size(); ++k) sheets += (d[k] - d[k - 1] > merge) ? 1 : 0;
+    buf.layers.pixels[i] = static_cast<std::uint16_t>(std::min(sheets, 65535));
+  }
   const ContourSymmetry sym = contour_symmetry(buf.coverage, buf.layers, o.symmetry);
   ViewData out;
   out.sls = static_cast<long long>(sym.points.size());
   out.kept = static_cast<long long>(sym.count_kept());
+  for (const SymmetryPoint& p : sym.points) {
+    out.unique += p.unique ? 1 : 0;
+    out.free += p.occlusion_free ? 1 : 0;
+  }
   out.samples = row_samples(sym, view, cam.height, o.rows);
   return out;
 }
@@ -434,50 +451,6 @@ SkeletonGraph curves_from_cloud(const Eigen::MatrixX3d& points, const Eigen::Vec
     for (auto [v, w] : adj[static_cast<std::size_t>(u)]) d += alive[static_cast<std::size_t>(v)] ? 1 : 0;
     return d;
   };
-  // Bridges between components (nearest node pairs first, Kruskal on components).
-  int bridges = 0;
-  {
-    UnionFind cu(N);
-    for (int u = 0; u < N; ++u)
-      for (auto [v, w] : adj[static_cast<std::size_t>(u)]) cu.unite(u, v);
-    double rmax = *std::max_element(R.begin(), R.end());
-    const double reach = o.bridge_length * rmax;
-    Eigen::MatrixX3d XN(N, 3);
-    for (int n = 0; n < N; ++n) XN.row(n) = X[static_cast<std::size_t>(n)].transpose();
-    const PointGrid grid(XN, std::max(reach, pixel));
-    std::vector<E> cand;
-    for (int u = 0; u < N; ++u)
-      grid.near(X[static_cast<std::size_t>(u)], reach, [&](int v) {
-        if (v <= u || cu.find(u) == cu.find(v)) return;
-        const double d = (X[static_cast<std::size_t>(u)] - X[static_cast<std::size_t>(v)]).norm();
-        const double lim = o.bridge_length * std::max(R[static_cast<std::size_t>(u)], R[static_cast<std::size_t>(v)]);
-        if (d <= lim) cand.push_back({d, u, v});
-      });
-    std::sort(cand.begin(), cand.end(), [](const E& x, const E& y) { return x.len < y.len; });
-    for (const E& e : cand)
-      if (cu.unite(e.a, e.b)) {
-        adj[static_cast<std::size_t>(e.a)].emplace_back(e.b, e.len);
-        adj[static_cast<std::size_t>(e.b)].emplace_back(e.a, e.len);
-        ++bridges;
-      }
-  }
-  // Components with a tiny extent are noise.
-  {
-    UnionFind cu(N);
-    for (int u = 0; u < N; ++u)
-      for (auto [v, w] : adj[static_cast<std::size_t>(u)]) cu.unite(u, v);
-    std::map<int, std::vector<int>> comp;
-    for (int u = 0; u < N; ++u) comp[cu.find(u)].push_back(u);
-    for (const auto& [root, members] : comp) {
-      double ext = 0.0, rm = 0.0;
-      for (int u : members) {
-        ext = std::max(ext, (X[static_cast<std::size_t>(u)] - X[static_cast<std::size_t>(members[0])]).norm());
-        rm = std::max(rm, R[static_cast<std::size_t>(u)]);
-      }
-      if (members.size() < 3 || ext < 2.0 * rm)
-        for (int u : members) alive[static_cast<std::size_t>(u)] = 0;
-    }
-  }
   // Prune short leaf branches (leaf -> first joint), repeatedly.
   int pruned = 0;
   for (bool changed = true; changed;) {
@@ -513,14 +486,158 @@ SkeletonGraph curves_from_cloud(const Eigen::MatrixX3d& points, const Eigen::Vec
       }
     }
   }
+  // Occlusion gaps: two leaves facing each other closer than gap_length x thickness are
+  // joined by a curve fitted to both branch ends.
+  int gaps = 0;
+  {
+    const auto alive_nb = [&](int u) {
+      std::vector<int> v;
+      for (auto [w, len] : adj[static_cast<std::size_t>(u)])
+        if (alive[static_cast<std::size_t>(w)]) v.push_back(w);
+      return v;
+    };
+    struct Leaf {
+      int node;
+      Vec3 tangent;  // pointing out of the branch
+      std::vector<int> path;    // nodes from the leaf back into the branch
+      std::vector<double> arc;  // their arclength from the leaf
+    };
+    std::vector<Leaf> leaves;
+    for (int u = 0; u < N; ++u) {
+      if (!alive[static_cast<std::size_t>(u)] || degree(u) != 1) continue;
+      // Walk back 3 thicknesses; the facing test uses the chord direction, the gap curve
+      // the nodes walked (see below).
+      std::vector<int> path{u};
+      std::vector<double> arc{0.0};
+      int prev = u, cur = u;
+      while (arc.back() < 3.0 * R[static_cast<std::size_t>(u)]) {
+        int nxt = -1;
+        for (int w : alive_nb(cur))
+          if (w != prev) nxt = w;
+        if (nxt < 0) break;
+        arc.push_back(arc.back() + (X[static_cast<std::size_t>(nxt)] - X[static_cast<std::size_t>(cur)]).norm());
+        path.push_back(nxt);
+        prev = cur;
+        cur = nxt;
+        if (degree(cur) != 2) break;
+      }
+      if (path.size() < 3) continue;
+      leaves.push_back({u, (X[static_cast<std::size_t>(u)] - X[static_cast<std::size_t>(path.back())]).normalized(), path, arc});
+    }
+    struct Cand {
+      double d;
+      int i, j;
+    };
+    std::vector<Cand> cand;
+    for (int i = 0; i < static_cast<int>(leaves.size()); ++i)
+      for (int j = i + 1; j < static_cast<int>(leaves.size()); ++j) {
+        const Leaf &A = leaves[static_cast<std::size_t>(i)], &B = leaves[static_cast<std::size_t>(j)];
+        const Vec3 ab = X[static_cast<std::size_t>(B.node)] - X[static_cast<std::size_t>(A.node)];
+        const double d = ab.norm();
+        const double reach = o.gap_length * std::max(R[static_cast<std::size_t>(A.node)], R[static_cast<std::size_t>(B.node)]);
+        if (d > reach || d <= 0.0) continue;
+        const Vec3 c = ab / d;
+        if (A.tangent.dot(c) < 0.5 || -B.tangent.dot(c) < 0.5) continue;
+        cand.push_back({d, i, j});
+      }
+    std::sort(cand.begin(), cand.end(), [](const Cand& x, const Cand& y) { return x.d < y.d; });
+    std::vector<char> used(leaves.size(), 0);
+    for (const Cand& c : cand) {
+      if (used[static_cast<std::size_t>(c.i)] || used[static_cast<std::size_t>(c.j)]) continue;
+      used[static_cast<std::size_t>(c.i)] = used[static_cast<std::size_t>(c.j)] = 1;
+      const Leaf &A = leaves[static_cast<std::size_t>(c.i)], &B = leaves[static_cast<std::size_t>(c.j)];
+      // Gap curve: one cubic per coordinate, least squares over both branch ends
+      // parametrised by arclength (A's end at s <= 0, B's at s >= d): an interpolation across
+      // the gap, not an extrapolation from one side.
+      Eigen::MatrixXd M(static_cast<Eigen::Index>(A.path.size() + B.path.size()), 4);
+      Eigen::MatrixXd Y(M.rows(), 3);
+      Eigen::Index row = 0;
+      const auto add = [&](double sv, const Vec3& x) {
+        const double u = sv / c.d;
+        M.row(row) << 1.0, u, u * u, u * u * u;
+        Y.row(row++) = x.transpose();
+      };
+      for (std::size_t k = 0; k < A.path.size(); ++k) add(-A.arc[k], X[static_cast<std::size_t>(A.path[k])]);
+      for (std::size_t k = 0; k < B.path.size(); ++k) add(c.d + B.arc[k], X[static_cast<std::size_t>(B.path[k])]);
+      const Eigen::MatrixXd coef = (M.transpose() * M).ldlt().solve(M.transpose() * Y);
+      const double r0 = R[static_cast<std::size_t>(A.node)], r1 = R[static_cast<std::size_t>(B.node)];
+      const int pieces = std::max(1, static_cast<int>(std::ceil(c.d / spacing)));
+      int last = A.node;
+      for (int k = 1; k < pieces; ++k) {
+        const double t = static_cast<double>(k) / pieces;
+        const Vec3 q = (coef.row(0) + t * coef.row(1) + t * t * coef.row(2) + t * t * t * coef.row(3)).transpose();
+        X.push_back(q);
+        R.push_back((1 - t) * r0 + t * r1);
+        adj.emplace_back();
+        alive.push_back(1);
+        const int id_new = static_cast<int>(X.size()) - 1;
+        const double len = (q - X[static_cast<std::size_t>(last)]).norm();
+        adj[static_cast<std::size_t>(last)].emplace_back(id_new, len);
+        adj[static_cast<std::size_t>(id_new)].emplace_back(last, len);
+        last = id_new;
+      }
+      const double len = (X[static_cast<std::size_t>(B.node)] - X[static_cast<std::size_t>(last)]).norm();
+      adj[static_cast<std::size_t>(last)].emplace_back(B.node, len);
+      adj[static_cast<std::size_t>(B.node)].emplace_back(last, len);
+      ++gaps;
+    }
+  }
+  // Remaining components: tiny ones dropped, the others joined by straight bridges.
+  // Components with a tiny extent are noise.
+  {
+    UnionFind cu(static_cast<int>(X.size()));
+    for (int u = 0; u < static_cast<int>(X.size()); ++u)
+      for (auto [v, w] : adj[static_cast<std::size_t>(u)]) cu.unite(u, v);
+    std::map<int, std::vector<int>> comp;
+    for (int u = 0; u < static_cast<int>(X.size()); ++u)
+      if (alive[static_cast<std::size_t>(u)]) comp[cu.find(u)].push_back(u);
+    for (const auto& [root, members] : comp) {
+      double ext = 0.0, rm = 0.0;
+      for (int u : members) {
+        ext = std::max(ext, (X[static_cast<std::size_t>(u)] - X[static_cast<std::size_t>(members[0])]).norm());
+        rm = std::max(rm, R[static_cast<std::size_t>(u)]);
+      }
+      if (members.size() < 3 || ext < 2.0 * rm)
+        for (int u : members) alive[static_cast<std::size_t>(u)] = 0;
+    }
+  }
+  // Bridges between components (nearest node pairs first, Kruskal on components).
+  int bridges = 0;
+  {
+    UnionFind cu(static_cast<int>(X.size()));
+    for (int u = 0; u < static_cast<int>(X.size()); ++u)
+      for (auto [v, w] : adj[static_cast<std::size_t>(u)]) cu.unite(u, v);
+    double rmax = *std::max_element(R.begin(), R.end());
+    const double reach = o.bridge_length * rmax;
+    Eigen::MatrixX3d XN(static_cast<Eigen::Index>(X.size()), 3);
+    for (int n = 0; n < static_cast<int>(X.size()); ++n) XN.row(n) = X[static_cast<std::size_t>(n)].transpose();
+    const PointGrid grid(XN, std::max(reach, pixel));
+    std::vector<E> cand;
+    for (int u = 0; u < static_cast<int>(X.size()); ++u)
+      grid.near(X[static_cast<std::size_t>(u)], reach, [&](int v) {
+        if (v <= u || !alive[static_cast<std::size_t>(u)] || !alive[static_cast<std::size_t>(v)] || cu.find(u) == cu.find(v)) return;
+        const double d = (X[static_cast<std::size_t>(u)] - X[static_cast<std::size_t>(v)]).norm();
+        const double lim = o.bridge_length * std::max(R[static_cast<std::size_t>(u)], R[static_cast<std::size_t>(v)]);
+        if (d <= lim) cand.push_back({d, u, v});
+      });
+    std::sort(cand.begin(), cand.end(), [](const E& x, const E& y) { return x.len < y.len; });
+    for (const E& e : cand)
+      if (cu.unite(e.a, e.b)) {
+        adj[static_cast<std::size_t>(e.a)].emplace_back(e.b, e.len);
+        adj[static_cast<std::size_t>(e.b)].emplace_back(e.a, e.len);
+        ++bridges;
+      }
+  }
+  const int N_all = static_cast<int>(X.size());
+
   // Output graph, then Taubin smoothing of degree-2 nodes.
-  std::vector<int> id(static_cast<std::size_t>(N), -1);
+  std::vector<int> id(static_cast<std::size_t>(N_all), -1);
   int n_out = 0;
-  for (int u = 0; u < N; ++u)
+  for (int u = 0; u < N_all; ++u)
     if (alive[static_cast<std::size_t>(u)]) id[static_cast<std::size_t>(u)] = n_out++;
   g.nodes.resize(n_out, 3);
   g.radius.resize(n_out);
-  for (int u = 0; u < N; ++u)
+  for (int u = 0; u < N_all; ++u)
     if (id[static_cast<std::size_t>(u)] >= 0) {
       g.nodes.row(id[static_cast<std::size_t>(u)]) = X[static_cast<std::size_t>(u)].transpose();
       g.radius(id[static_cast<std::size_t>(u)]) = R[static_cast<std::size_t>(u)];
@@ -548,6 +665,7 @@ SkeletonGraph curves_from_cloud(const Eigen::MatrixX3d& points, const Eigen::Vec
     stats->loops_closed = loops;
     stats->pruned_branches = pruned;
     stats->bridges = bridges;
+    stats->gaps_closed = gaps;
   }
   return g;
 }
@@ -585,8 +703,7 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
     pixel_ref = std::max(pixel_ref, pixel);
     const std::vector<OrthoCamera> cams = rotation_sequence(e, center, pixel, o.resolution, o.step_deg, n_views);
     AccurateSkeletonOptions so = o;
-    if (so.matching.first_link_px <= 0.0 || o.matching.first_link_px == MatchingOptions{}.first_link_px)
-      so.matching.first_link_px = std::max(so.matching.delta_px, rho / pixel * o.step_deg * M_PI / 180.0 + so.matching.delta_px);
+    so.matching.first_link_px = std::max(so.matching.delta_px, rho / pixel * o.step_deg * M_PI / 180.0 + so.matching.delta_px);
     std::vector<RowSample> samples;
     std::vector<CloudPoint> seq_cloud;
     int used = 0;
@@ -600,6 +717,8 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
       for (ViewData& d : data) {
         result.stats.symmetry_points += d.sls;
         result.stats.kept_points += d.kept;
+        result.stats.unique_points += d.unique;
+        result.stats.occlusion_free_points += d.free;
         samples.insert(samples.end(), d.samples.begin(), d.samples.end());
       }
       used = end;

@@ -148,21 +148,33 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
     return true;
   };
 
-  // 1. SLS pairs: roots of psi(b) = (n_a + n_b) . (b - a) on contour segments near a.
+  // 1. SLS pairs: roots of psi(b) = (n_a + n_b) . (b - a) on contour segments near a. Per a,
+  // the most facing root of each region is kept (roots of one symmetry, e.g. every point of
+  // the opposite side of a straight tube, have midpoints within DT tan(angle) of each other).
   const int span = static_cast<int>(std::ceil(max_chord / cell));
+  const double tan_max = std::tan(o.max_chord_angle_deg * M_PI / 180.0);
+  struct Root {
+    double score;
+    SymmetryPoint s;
+  };
+  std::vector<Root> roots;
   for (int ia = 0; ia < static_cast<int>(samples.size()); ++ia) {
     const Sample& A = samples[static_cast<std::size_t>(ia)];
     int cx = 0, cy = 0;
     cell_of(A.p, cx, cy);
+    roots.clear();
     for (int gy = std::max(0, cy - span); gy <= std::min(gh - 1, cy + span); ++gy)
       for (int gx = std::max(0, cx - span); gx <= std::min(gw - 1, cx + span); ++gx)
         for (int j : grid[static_cast<std::size_t>(gy) * gw + gx]) {
-          if (j <= ia) continue;  // each unordered pair once
+          if (j == ia) continue;
           const Sample& B0 = samples[static_cast<std::size_t>(j)];
-          const Sample& B1 = samples[static_cast<std::size_t>(B0.next)];
-          const Vector2d d0 = B0.p - A.p, d1 = B1.p - A.p;
+          const Vector2d d0 = B0.p - A.p;
           const double l0 = d0.norm();
           if (l0 < 2.0 || l0 > max_chord) continue;
+          // Cheap cone test on the segment's first end (with slack for the segment length).
+          if (d0.dot(A.n) < 0.5 * cos_max * l0 || -d0.dot(B0.n) < 0.5 * cos_max * l0) continue;
+          const Sample& B1 = samples[static_cast<std::size_t>(B0.next)];
+          const Vector2d d1 = B1.p - A.p;
           const double psi0 = (A.n + B0.n).dot(d0), psi1 = (A.n + B1.n).dot(d1);
           if ((psi0 > 0) == (psi1 > 0) && psi0 != 0.0) continue;
           const double t = (psi0 == psi1) ? 0.0 : psi0 / (psi0 - psi1);
@@ -175,12 +187,12 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
           const double len = ab.norm();
           if (len < 2.0) continue;
           const Vector2d u = ab / len;
-          if (u.dot(A.n) < cos_max || -u.dot(nb) < cos_max) continue;
+          const double score = std::min(u.dot(A.n), -u.dot(nb));
+          if (score < cos_max) continue;
           const Vector2d p = 0.5 * (A.p + b);
           const double thick = bilinear(dt, p);
           if (thick < o.min_thickness_px) continue;
           if (0.5 * len > thick / cos_max + 1.0) continue;
-          if (!inside_chord(A.p, b)) continue;
           SymmetryPoint s;
           s.position = p;
           s.a = A.p;
@@ -188,8 +200,19 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
           const Vector2d dn = A.n - nb;
           s.axis = Vector2d(-dn.y(), dn.x()).normalized();
           s.thickness_px = thick;
-          result.points.push_back(s);
+          roots.push_back({score, s});
         }
+    std::sort(roots.begin(), roots.end(), [](const Root& x, const Root& y) {
+      return x.score > y.score || (x.score == y.score && (x.s.b.x() < y.s.b.x() || (x.s.b.x() == y.s.b.x() && x.s.b.y() < y.s.b.y())));
+    });
+    const std::size_t first = result.points.size();
+    for (const Root& r : roots) {
+      bool near_kept = false;
+      for (std::size_t k = first; k < result.points.size() && !near_kept; ++k)
+        near_kept = (result.points[k].position - r.s.position).norm() <= r.s.thickness_px * tan_max + 2.0;
+      if (near_kept || !inside_chord(r.s.a, r.s.b)) continue;
+      result.points.push_back(r.s);
+    }
   }
 
   // 2. Eq. 4.4: the chord meets no other SLS point (thickest SLS point per pixel).

@@ -12,7 +12,7 @@
 /// |---|---|---|
 /// | views: rotation about a PCA axis, 3 degree steps over 180 degrees | §5.2.1 | `step_deg` (3), `sweep_deg` (180) |
 /// | one sequence per PCA axis, clouds merged | beyond §5.2.1 | `sequences` (3; 1 = thesis) |
-/// | silhouettes + Phi | §5.2.1 | `resolution` (512), `margin` (0.05) |
+/// | silhouettes + Phi | §5.2.1 | `resolution` (384), `margin` (0.05), `phi_merge_px` (20) |
 /// | SLS + Eq. 4.3/4.4 | §4.2.1 | `symmetry` |
 /// | bundles | §5.2.2, Eq. 5.6 | `rows`, `matching` (delta 2 px, >= 3 observations) |
 /// | least-squares ray intersection | §5.2.3, Eq. 5.7-5.8 | `max_residual_px` (1), `min_span_deg` (30) |
@@ -38,9 +38,17 @@
 ///   apart, nodes whose points touch are linked, a spanning tree is taken and the links that
 ///   close a cycle longer than `loop_length` x thickness are put back (loops), leaf branches
 ///   shorter than `prune_length` x thickness are pruned, components closer than
-///   `bridge_length` x thickness are joined, and the polylines get Taubin lambda/mu smoothing
+///   `bridge_length` x thickness are joined, two leaves facing each other (branch tangents
+///   within 60 degrees of the line joining them) closer than `gap_length` x thickness are
+///   joined by a cubic fitted to both branch ends (parts of the axis hidden in every view of every
+///   sequence, e.g. where helix turns overlap), and the polylines get Taubin lambda/mu smoothing
 ///   (a Laplacian smoothing that does not shrink closed loops; plain Laplacian pulls a torus
 ///   axis inwards by ~0.5% of the diagonal).
+/// - Phi counts surface sheets, not triangles: crossings of a pixel's ray closer in depth than
+///   `phi_merge_px` pixels are one sheet. The thesis' stencil count (every crossing) sees a
+///   noisy surface (0.5% of the diagonal along the normals) fold over itself everywhere and
+///   marks almost every chord as occluded; a real occlusion is a second part far behind.
+///   With `phi_merge_px` = 0 this is the thesis' count.
 /// - Point clouds are not supported (§5.2.7: Phi needs a surface).
 
 #include <vector>
@@ -55,16 +63,25 @@
 
 namespace polyskel::skeleton {
 
+/// ContourSymmetryOptions with the contour smoothing this pipeline uses (sigma 3 px: noisy
+/// surfaces make the occluding contour jagged at the pixel scale).
+inline ContourSymmetryOptions accurate_symmetry_defaults() {
+  ContourSymmetryOptions o;
+  o.smoothing_px = 3.0;
+  return o;
+}
+
 struct AccurateSkeletonOptions {
-  int resolution = 512;     ///< silhouette size in pixels (square)
+  int resolution = 384;     ///< silhouette size in pixels (square)
   double margin = 0.05;     ///< image border, fraction of the image
+  double phi_merge_px = 20.0; ///< Eq. 4.3: crossings this close in depth are one sheet
   double step_deg = 3.0;    ///< §5.2.1: rotation step
   double sweep_deg = 180.0; ///< §5.2.1: total rotation (at most 60 views)
   int sequences = 3;        ///< rotations about the first `sequences` PCA axes (thesis: 1)
   bool stop_rule = true;    ///< §5.2.7: stop a sequence when new views add no new 3D points
   int stop_block = 10;      ///< views added between two stop-rule checks
   double stop_new_fraction = 0.01;  ///< "no new points": fewer than this fraction of the cloud is new
-  ContourSymmetryOptions symmetry;
+  ContourSymmetryOptions symmetry = accurate_symmetry_defaults();  ///< contour smoothing 3 px
   RowSampleOptions rows;
   MatchingOptions matching;  ///< first_link_px <= 0: computed from the scene
   double max_residual_px = 1.0;   ///< reprojection error allowed per observation
@@ -77,6 +94,7 @@ struct AccurateSkeletonOptions {
   double loop_length = 6.0;       ///< x thickness: shortest cycle accepted as a loop (> 2 pi)
   double prune_length = 2.0;      ///< x thickness: shorter leaf branches are pruned
   double bridge_length = 3.0;     ///< x thickness: components this close are joined
+  double gap_length = 8.0;        ///< x thickness: facing leaves this close are joined by a curve
   int smoothing_iterations = 10;  ///< Taubin lambda/mu pairs on the final polylines
   void validate() const;          ///< @throws InvalidInputError
 };
@@ -85,6 +103,8 @@ struct AccurateSkeletonStats {
   int views = 0;                      ///< silhouettes rendered (all sequences)
   std::vector<int> views_per_sequence;
   long long symmetry_points = 0;      ///< SLS points found
+  long long unique_points = 0;        ///< Eq. 4.4 passed
+  long long occlusion_free_points = 0;  ///< Eq. 4.3 passed
   long long kept_points = 0;          ///< unique and occlusion-free
   long long row_samples = 0;
   int bundles = 0;                    ///< after matching (>= min_observations)
@@ -92,6 +112,7 @@ struct AccurateSkeletonStats {
   int loops_closed = 0;
   int pruned_branches = 0;
   int bridges = 0;
+  int gaps_closed = 0;                ///< leaf pairs joined across an occlusion gap
 };
 
 struct AccurateSkeletonResult {
