@@ -48,9 +48,9 @@ struct ContourSymmetryOptions {
 
 /// One SLS point with its contact points and filter results.
 struct SymmetryPoint {
-  Eigen::Vector2d position;     ///< (a + b) / 2, image coordinates (pixel centres at +0.5)
-  Eigen::Vector2d a, b;         ///< contact points on the smoothed contour
-  Eigen::Vector2d axis;         ///< unit local symmetry axis direction, perpendicular to n_a - n_b
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< (a + b) / 2, image coordinates (pixel centres at +0.5)
+  Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();  ///< contact points on the smoothed contour
+  Eigen::Vector2d axis = Eigen::Vector2d::UnitX();  ///< unit local symmetry axis direction, perpendicular to n_a - n_b
   double thickness_px = 0.0;    ///< distance transform at `position` (§5.2.4)
   bool unique = false;          ///< Eq. 4.4
   bool occlusion_free = false;  ///< Eq. 4.3
