@@ -1,6 +1,7 @@
 add_executable(polyskel_cli
   main.cpp command.cpp
-  cmd_info.cpp cmd_check.cpp cmd_polycube.cpp cmd_skeleton.cpp cmd_register.cpp cmd_render.cpp)
+  cmd_info.cpp cmd_check.cpp cmd_polycube.cpp cmd_skeleton.cpp cmd_register.cpp cmd_render.cpp
+  picture_inputs.cpp)
 set_target_properties(polyskel_cli PROPERTIES OUTPUT_NAME polyskel)
 target_link_libraries(polyskel_cli PRIVATE
   polyskel::core polyskel::geometry polyskel::io polyskel::polycut polyskel::skeleton

@@ -1,0 +1,29 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file
+/// glTF 2.0 binary export (`.glb`) of a picture scene (shading.h), readable by Blender, the
+/// browser viewer (`polyskel view`) and any glTF viewer. Written with Debian's tinygltf.
+///
+/// Layout: one scene; one node per layer, named after the layer ("mesh", "labels",
+/// "polycube", "hex mesh", "pose 1", "skeleton", ...). A mesh layer is one TRIANGLES primitive
+/// with unshared vertices (flat shading: POSITION, NORMAL, and COLOR_0 as normalised unsigned
+/// bytes when the layer has per-face colours), material double-sided, alphaMode BLEND when
+/// translucent. A skeleton layer has a LINES primitive (its edges, indexed) and a POINTS
+/// primitive (its nodes) whose custom attribute `_RADIUS` holds the maximal-ball radii.
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "polyskel/render/shading.h"
+
+namespace polyskel::render {
+
+/// The .glb bytes of `scene`. @throws InvalidInputError for an empty scene or bad colour
+/// arrays, InternalError if tinygltf fails to serialise.
+std::vector<std::uint8_t> encode_glb(const Scene& scene);
+
+/// Writes encode_glb(scene) atomically. @throws InvalidInputError, IoError
+void write_glb(const std::filesystem::path& path, const Scene& scene);
+
+}  // namespace polyskel::render

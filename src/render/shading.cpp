@@ -1,0 +1,391 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/render/shading.h"
+
+#include <fmt/format.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "polyskel/core/error.h"
+#include "polyskel/render/rasterizer.h"
+
+namespace polyskel::render {
+
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+constexpr std::int64_t kBackground = -1;
+constexpr double kPi = 3.14159265358979323846;
+
+// Region ids: layer kind and index in the high bits, face group (or node) below, so outlines
+// appear between layers, between face groups of one mesh and around every skeleton node.
+constexpr std::int64_t region_id(std::int64_t kind, std::int64_t layer, std::int64_t local) {
+  return (kind << 56) | (layer << 40) | (local & ((std::int64_t{1} << 40) - 1));
+}
+
+Rgb8 scale_color(Rgb8 c, double k) {
+  Rgb8 out;
+  for (std::size_t i = 0; i < 3; ++i)
+    out[i] = static_cast<std::uint8_t>(std::clamp(std::lround(k * c[i]), 0L, 255L));
+  return out;
+}
+
+Rgb8 mix(Rgb8 a, Rgb8 b, double t) {
+  Rgb8 out;
+  for (std::size_t i = 0; i < 3; ++i)
+    out[i] = static_cast<std::uint8_t>(std::clamp(std::lround((1.0 - t) * a[i] + t * b[i]), 0L, 255L));
+  return out;
+}
+
+struct Frame {
+  int width = 0, height = 0;
+  std::vector<Rgb8> color;
+  std::vector<float> depth;
+  std::vector<std::int64_t> region;
+  std::vector<std::uint8_t> coincident;
+  [[nodiscard]] std::size_t index(int x, int y) const {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+  }
+};
+
+void check_layer(const MeshLayer& layer, std::size_t k) {
+  const auto n = static_cast<std::size_t>(layer.mesh.n_faces());
+  if (!layer.face_colors.empty() && layer.face_colors.size() != n)
+    throw InvalidInputError(fmt::format("render_scene: mesh {} has {} faces but {} face colours", k, n,
+                                        layer.face_colors.size()));
+  if (!layer.face_groups.empty() && layer.face_groups.size() != n)
+    throw InvalidInputError(fmt::format("render_scene: mesh {} has {} faces but {} face groups", k, n,
+                                        layer.face_groups.size()));
+  if (!(layer.opacity > 0.0 && layer.opacity <= 1.0))
+    throw InvalidInputError(fmt::format("render_scene: mesh {} opacity must be in (0, 1]", k));
+}
+
+std::vector<Eigen::Vector3f> face_normals(const TriMesh& mesh) {
+  std::vector<Eigen::Vector3f> normals(static_cast<std::size_t>(mesh.n_faces()));
+  tbb::parallel_for(tbb::blocked_range<int>(0, mesh.n_faces(), 4096), [&](const auto& range) {
+    for (int f = range.begin(); f < range.end(); ++f) {
+      const Vec3 a = mesh.vertex(mesh.F(f, 0)), b = mesh.vertex(mesh.F(f, 1)), c = mesh.vertex(mesh.F(f, 2));
+      const Vec3 n = (b - a).cross(c - a);
+      const double len = n.norm();
+      normals[static_cast<std::size_t>(f)] = len > 0.0 ? Eigen::Vector3f((n / len).cast<float>()) : Eigen::Vector3f::Zero();
+    }
+  });
+  return normals;
+}
+
+// Intensity of a face with unit normal n under the head light l (two-sided Lambert).
+inline double lambert(const Eigen::Vector3f& n, const Eigen::Vector3f& l, double ambient) {
+  return ambient + (1.0 - ambient) * std::abs(static_cast<double>(n.dot(l)));
+}
+
+void draw_opaque_mesh(const MeshLayer& layer, int k, const OrthoCamera& camera, const Eigen::Vector3f& light,
+                      const ShadingOptions& options, std::optional<float> tolerance, Frame& frame) {
+  RasterOptions ro;
+  ro.coverage = false;
+  ro.depth = true;
+  const RasterBuffers rb = rasterize(layer.mesh, camera, ro);
+  const std::vector<Eigen::Vector3f> normals = face_normals(layer.mesh);
+  tbb::parallel_for(tbb::blocked_range<int>(0, frame.height, 8), [&](const auto& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y)
+      for (int x = 0; x < frame.width; ++x) {
+        const std::size_t i = frame.index(x, y);
+        const int f = rb.face.pixels[i];
+        if (f < 0) continue;
+        const float d = rb.depth.pixels[i];
+        const std::int64_t old_region = frame.region[i];
+        const bool other_mesh = old_region != kBackground && (old_region >> 56) == 0;
+        if (tolerance && other_mesh && std::abs(d - frame.depth[i]) <= *tolerance) frame.coincident[i] = 1;
+        if (!(d < frame.depth[i])) continue;
+        const auto fs = static_cast<std::size_t>(f);
+        const Rgb8 base = layer.face_colors.empty() ? layer.color : layer.face_colors[fs];
+        frame.depth[i] = d;
+        frame.color[i] = scale_color(base, lambert(normals[fs], light, options.ambient));
+        frame.region[i] = region_id(0, k, layer.face_groups.empty() ? 0 : layer.face_groups[fs]);
+      }
+  });
+}
+
+void draw_translucent_mesh(const MeshLayer& layer, const OrthoCamera& camera, const Eigen::Vector3f& light,
+                           const ShadingOptions& options, int outline_step, Frame& frame) {
+  RasterOptions ro;
+  ro.coverage = false;
+  ro.depth = true;
+  const RasterBuffers rb = rasterize(layer.mesh, camera, ro);
+  const std::vector<Eigen::Vector3f> normals = face_normals(layer.mesh);
+  const std::vector<Rgb8> behind = frame.color;
+  tbb::parallel_for(tbb::blocked_range<int>(0, frame.height, 8), [&](const auto& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y)
+      for (int x = 0; x < frame.width; ++x) {
+        const std::size_t i = frame.index(x, y);
+        const int f = rb.face.pixels[i];
+        if (f < 0 || !(rb.depth.pixels[i] < frame.depth[i])) continue;
+        const auto fs = static_cast<std::size_t>(f);
+        const Rgb8 base = layer.face_colors.empty() ? layer.color : layer.face_colors[fs];
+        Rgb8 shaded = scale_color(base, lambert(normals[fs], light, options.ambient));
+        double alpha = layer.opacity;
+        if (options.outlines) {
+          // The translucent shape's own silhouette, so it still reads over the background.
+          const int s = outline_step;
+          const bool edge = rb.face.at_or(x + s, y, -1) < 0 || rb.face.at_or(x - s, y, -1) < 0 ||
+                            rb.face.at_or(x, y + s, -1) < 0 || rb.face.at_or(x, y - s, -1) < 0;
+          if (edge) {
+            shaded = scale_color(shaded, options.outline_darkening);
+            alpha = std::max(alpha, 0.7);
+          }
+        }
+        frame.color[i] = mix(behind[i], shaded, alpha);
+      }
+  });
+}
+
+void draw_skeleton(const SkeletonLayer& layer, int k, const OrthoCamera& camera, const Eigen::Vector3f& light_cam,
+                   const ShadingOptions& options, double pixel_scale, Frame& frame) {
+  const int n = static_cast<int>(layer.nodes.rows());
+  std::vector<Eigen::Vector2d> uv(static_cast<std::size_t>(n));
+  std::vector<double> depth(static_cast<std::size_t>(n));
+  for (int v = 0; v < n; ++v) {
+    const Vec3 p = layer.nodes.row(v).transpose();
+    uv[static_cast<std::size_t>(v)] = camera.project(p);
+    depth[static_cast<std::size_t>(v)] = camera.depth(p);
+  }
+  const double ps = camera.pixel_size;
+  const auto write = [&](int x, int y, double d, Rgb8 c, std::int64_t region) {
+    if (!(x >= 0 && y >= 0 && x < frame.width && y < frame.height)) return;
+    const std::size_t i = frame.index(x, y);
+    const auto df = static_cast<float>(d);
+    if (df < frame.depth[i]) {
+      frame.depth[i] = df;
+      frame.color[i] = c;
+      frame.region[i] = region;
+    }
+  };
+  // Edges: flat-shaded capsules of constant pixel width, depth interpolated along the edge and
+  // pulled towards the viewer by their half width so that they win against the spheres' flanks.
+  const double hw = 0.5 * layer.line_width_px * pixel_scale;
+  for (const auto& e : layer.edges) {
+    if (e[0] < 0 || e[1] < 0 || e[0] >= n || e[1] >= n) continue;
+    const Eigen::Vector2d a = uv[static_cast<std::size_t>(e[0])], b = uv[static_cast<std::size_t>(e[1])];
+    const double da = depth[static_cast<std::size_t>(e[0])], db = depth[static_cast<std::size_t>(e[1])];
+    const Eigen::Vector2d ab = b - a;
+    const double len2 = ab.squaredNorm();
+    const int x0 = static_cast<int>(std::floor(std::min(a.x(), b.x()) - hw)),
+              x1 = static_cast<int>(std::ceil(std::max(a.x(), b.x()) + hw));
+    const int y0 = static_cast<int>(std::floor(std::min(a.y(), b.y()) - hw)),
+              y1 = static_cast<int>(std::ceil(std::max(a.y(), b.y()) + hw));
+    if (x1 < 0 || y1 < 0 || x0 >= frame.width || y0 >= frame.height) continue;
+    for (int y = std::max(0, y0); y <= std::min(frame.height - 1, y1); ++y)
+      for (int x = std::max(0, x0); x <= std::min(frame.width - 1, x1); ++x) {
+        const Eigen::Vector2d p(x + 0.5, y + 0.5);
+        const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+        const double dist = (p - (a + t * ab)).norm();
+        if (dist > hw) continue;
+        const double shade = 0.75 + 0.25 * std::sqrt(std::max(0.0, 1.0 - (dist / hw) * (dist / hw)));
+        write(x, y, (1.0 - t) * da + t * db - hw * ps, scale_color(layer.edge_color, shade), region_id(1, k, 0));
+      }
+  }
+  // Nodes: shaded sphere impostors.
+  for (int v = 0; v < n; ++v) {
+    const double r = layer.radius.size() == n ? layer.radius(v) : 0.0;
+    const double rad = std::max(layer.min_node_px * pixel_scale, r > 0.0 ? layer.node_scale * r / ps : 0.0);
+    const Eigen::Vector2d c = uv[static_cast<std::size_t>(v)];
+    for (int y = static_cast<int>(std::floor(c.y() - rad)); y <= static_cast<int>(std::ceil(c.y() + rad)); ++y)
+      for (int x = static_cast<int>(std::floor(c.x() - rad)); x <= static_cast<int>(std::ceil(c.x() + rad)); ++x) {
+        const double dx = (x + 0.5 - c.x()) / rad, dy = (y + 0.5 - c.y()) / rad;
+        const double q = dx * dx + dy * dy;
+        if (q > 1.0) continue;
+        const double h = std::sqrt(1.0 - q);
+        const Eigen::Vector3f normal(static_cast<float>(dx), static_cast<float>(-dy), static_cast<float>(h));
+        const double shade = options.ambient + (1.0 - options.ambient) * std::max(0.0f, normal.dot(light_cam));
+        write(x, y, depth[static_cast<std::size_t>(v)] - h * rad * ps - hw * ps, scale_color(layer.node_color, shade),
+              region_id(2, k, v));
+      }
+  }
+}
+
+void draw_outlines(const ShadingOptions& options, float jump, int step, Frame& frame) {
+  std::vector<std::uint8_t> mark(frame.color.size(), 0);
+  tbb::parallel_for(tbb::blocked_range<int>(0, frame.height, 8), [&](const auto& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y)
+      for (int x = 0; x < frame.width; ++x) {
+        const std::size_t i = frame.index(x, y);
+        const std::int64_t r = frame.region[i];
+        if (r == kBackground) continue;
+        const float d = frame.depth[i];
+        const int nx[4] = {x + step, x - step, x, x};
+        const int ny[4] = {y, y, y + step, y - step};
+        for (int k = 0; k < 4; ++k) {
+          if (nx[k] < 0 || ny[k] < 0 || nx[k] >= frame.width || ny[k] >= frame.height) continue;
+          const std::size_t j = frame.index(nx[k], ny[k]);
+          const std::int64_t rn = frame.region[j];
+          // Silhouette: the foreground side. Depth jump: the nearer side. Group change at
+          // similar depth: the side with the larger id (one line, not two).
+          if (rn == kBackground || frame.depth[j] - d > jump || (rn != r && r > rn && std::abs(frame.depth[j] - d) <= jump)) {
+            mark[i] = 1;
+            break;
+          }
+        }
+      }
+  });
+  for (std::size_t i = 0; i < mark.size(); ++i)
+    if (mark[i]) frame.color[i] = scale_color(frame.color[i], options.outline_darkening);
+}
+
+}  // namespace
+
+void ShadingOptions::validate() const {
+  if (!(ambient >= 0.0 && ambient <= 1.0)) throw InvalidInputError("shading: ambient must be in [0, 1]");
+  if (!(outline_depth_rel > 0.0)) throw InvalidInputError("shading: outline_depth_rel must be > 0");
+  if (!(outline_darkening >= 0.0 && outline_darkening <= 1.0))
+    throw InvalidInputError("shading: outline_darkening must be in [0, 1]");
+  if (supersampling < 1 || supersampling > 4) throw InvalidInputError("shading: supersampling must be in [1, 4]");
+}
+
+Eigen::MatrixX3d scene_points(const Scene& scene) {
+  Eigen::Index n = 0;
+  for (const auto& m : scene.meshes) n += m.mesh.V.rows();
+  for (const auto& s : scene.skeletons) n += s.nodes.rows();
+  Eigen::MatrixX3d points(n, 3);
+  Eigen::Index row = 0;
+  for (const auto& m : scene.meshes) {
+    points.middleRows(row, m.mesh.V.rows()) = m.mesh.V;
+    row += m.mesh.V.rows();
+  }
+  for (const auto& s : scene.skeletons) {
+    points.middleRows(row, s.nodes.rows()) = s.nodes;
+    row += s.nodes.rows();
+  }
+  return points;
+}
+
+BoundingBox scene_bounds(const Scene& scene) {
+  const Eigen::MatrixX3d points = scene_points(scene);
+  if (points.rows() == 0) throw InvalidInputError("render_scene: empty scene");
+  BoundingBox box;
+  box.min = points.colwise().minCoeff().transpose();
+  box.max = points.colwise().maxCoeff().transpose();
+  return box;
+}
+
+RgbImage render_scene(const Scene& scene, const OrthoCamera& camera, const ShadingOptions& options) {
+  options.validate();
+  for (std::size_t k = 0; k < scene.meshes.size(); ++k) check_layer(scene.meshes[k], k);
+  if (camera.width <= 0 || camera.height <= 0 || !(camera.pixel_size > 0.0))
+    throw InvalidInputError("render_scene: bad camera");
+  const int s = options.supersampling;
+  OrthoCamera cam = camera;
+  cam.width = camera.width * s;
+  cam.height = camera.height * s;
+  cam.pixel_size = camera.pixel_size / s;
+
+  Frame frame;
+  frame.width = cam.width;
+  frame.height = cam.height;
+  const std::size_t n_pixels = static_cast<std::size_t>(cam.width) * static_cast<std::size_t>(cam.height);
+  frame.color.assign(n_pixels, options.background);
+  frame.depth.assign(n_pixels, kInf);
+  frame.region.assign(n_pixels, kBackground);
+  frame.coincident.assign(n_pixels, 0);
+
+  const Eigen::Vector3f light_cam = Eigen::Vector3f(-0.35f, 0.45f, 1.0f).normalized();
+  const Eigen::Vector3f light = cam.rotation.cast<float>().transpose() * light_cam;
+  const bool any = !scene.meshes.empty() || !scene.skeletons.empty();
+  const double diagonal = any ? std::max(scene_bounds(scene).diagonal(), 1e-300) : 1.0;
+  std::optional<float> tolerance;
+  if (scene.coincident_tolerance) tolerance = static_cast<float>(*scene.coincident_tolerance);
+
+  for (std::size_t k = 0; k < scene.meshes.size(); ++k)
+    if (scene.meshes[k].opacity >= 1.0)
+      draw_opaque_mesh(scene.meshes[k], static_cast<int>(k), cam, light, options, tolerance, frame);
+  if (tolerance) {
+    for (std::size_t i = 0; i < n_pixels; ++i)
+      if (frame.coincident[i]) {
+        // Keep the shading of the nearest surface, replace its hue.
+        const Rgb8 c = frame.color[i];
+        const double lum = (0.3 * c[0] + 0.59 * c[1] + 0.11 * c[2]) / 255.0;
+        frame.color[i] = scale_color(scene.coincident_color, std::min(1.0, 1.25 * lum / 0.75));
+        frame.region[i] = region_id(0, 255, 0);
+      }
+  }
+  for (std::size_t k = 0; k < scene.skeletons.size(); ++k)
+    draw_skeleton(scene.skeletons[k], static_cast<int>(k), cam, light_cam, options, s, frame);
+  if (options.outlines) draw_outlines(options, static_cast<float>(options.outline_depth_rel * diagonal), s, frame);
+  for (const auto& layer : scene.meshes)
+    if (layer.opacity < 1.0) draw_translucent_mesh(layer, cam, light, options, s, frame);
+
+  RgbImage image(camera.width, camera.height, options.background);
+  if (s == 1) {
+    image.pixels = std::move(frame.color);
+    return image;
+  }
+  const int area = s * s;
+  tbb::parallel_for(tbb::blocked_range<int>(0, camera.height, 8), [&](const auto& rows) {
+    for (int y = rows.begin(); y < rows.end(); ++y)
+      for (int x = 0; x < camera.width; ++x) {
+        int sum[3] = {0, 0, 0};
+        for (int sy = 0; sy < s; ++sy)
+          for (int sx = 0; sx < s; ++sx) {
+            const Rgb8& c = frame.color[frame.index(x * s + sx, y * s + sy)];
+            for (int ch = 0; ch < 3; ++ch) sum[ch] += c[static_cast<std::size_t>(ch)];
+          }
+        image(x, y) = Rgb8{static_cast<std::uint8_t>((sum[0] + area / 2) / area),
+                           static_cast<std::uint8_t>((sum[1] + area / 2) / area),
+                           static_cast<std::uint8_t>((sum[2] + area / 2) / area)};
+      }
+  });
+  return image;
+}
+
+const std::vector<std::string>& view_names() {
+  static const std::vector<std::string> kNames = {"front", "side", "top", "iso", "auto"};
+  return kNames;
+}
+
+OrthoCamera view_camera(const std::string& view, const Eigen::MatrixX3d& points, int width, int height) {
+  if (points.rows() == 0) throw InvalidInputError("view_camera: nothing to look at");
+  Vec3 direction, up(0.0, 1.0, 0.0);
+  if (view == "front") {
+    direction = Vec3(0.0, 0.0, -1.0);
+  } else if (view == "side") {
+    direction = Vec3(-1.0, 0.0, 0.0);
+  } else if (view == "top") {
+    direction = Vec3(0.0, -1.0, 0.0);
+    up = Vec3(0.0, 0.0, -1.0);
+  } else if (view == "iso") {
+    direction = Vec3(-1.0, -1.0, -1.0);
+  } else if (view == "auto") {
+    // Principal axes of (at most 50000 evenly picked) points.
+    const Eigen::Index n = points.rows(), step = std::max<Eigen::Index>(1, n / 50000);
+    Vec3 mean = Vec3::Zero();
+    Eigen::Index count = 0;
+    for (Eigen::Index i = 0; i < n; i += step, ++count) mean += points.row(i).transpose();
+    mean /= static_cast<double>(count);
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (Eigen::Index i = 0; i < n; i += step) {
+      const Vec3 d = points.row(i).transpose() - mean;
+      cov += d * d.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    Vec3 least = eig.eigenvectors().col(0), most = eig.eigenvectors().col(2);
+    // Deterministic signs: look from the +X+Y+Z side, as the iso view does.
+    if (least.sum() > 0.0) least = -least;
+    if (most.sum() < 0.0) most = -most;
+    // Tilt towards the viewer's up (world +Y when it is not the view axis) by 20 degrees.
+    up = std::abs(least.y()) < 0.9 ? Vec3(0.0, 1.0, 0.0) : most;
+    const Vec3 tilt_axis = least.cross(up).normalized();
+    const double a = 20.0 * kPi / 180.0;
+    direction = Eigen::AngleAxisd(a, tilt_axis) * least;
+    // Also turn 25 degrees about the up axis, so that flat front faces show their sides.
+    direction = Eigen::AngleAxisd(25.0 * kPi / 180.0, up) * direction;
+  } else {
+    throw InvalidInputError(fmt::format("unknown view '{}' (front, side, top, iso, auto)", view));
+  }
+  const BoundingBox box{points.colwise().minCoeff().transpose(), points.colwise().maxCoeff().transpose()};
+  const OrthoCamera start = look_along(direction, up, box.center(), 1.0, width, height);
+  return fit_to_points(start, points, 0.05);
+}
+
+}  // namespace polyskel::render

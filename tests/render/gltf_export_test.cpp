@@ -1,0 +1,108 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/render/gltf_export.h"
+
+#include <gtest/gtest.h>
+#include <tiny_gltf.h>
+
+#include <cstring>
+
+#include "polyskel/core/error.h"
+#include "support/shapes.h"
+
+namespace polyskel::render {
+namespace {
+
+tinygltf::Model load(const std::vector<std::uint8_t>& bytes) {
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string err, warn;
+  const bool ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size()));
+  EXPECT_TRUE(ok) << err;
+  return model;
+}
+
+const tinygltf::Node* find_node(const tinygltf::Model& m, const std::string& name) {
+  for (const auto& n : m.nodes)
+    if (n.name == name) return &n;
+  return nullptr;
+}
+
+Scene labelled_scene_with_skeleton() {
+  Scene scene;
+  MeshLayer mesh;
+  mesh.name = "labels";
+  mesh.mesh = test::grid_cube(2);
+  for (int f = 0; f < mesh.mesh.n_faces(); ++f)
+    mesh.face_colors.push_back({static_cast<std::uint8_t>(f), 100, 200});
+  scene.meshes.push_back(mesh);
+  MeshLayer ghost;
+  ghost.name = "mesh";
+  ghost.mesh = test::icosphere(1);
+  ghost.opacity = 0.4;
+  scene.meshes.push_back(ghost);
+  SkeletonLayer s;
+  s.name = "skeleton";
+  s.nodes.resize(3, 3);
+  s.nodes << 0, 0, 0, 1, 0, 0, 1, 1, 0;
+  s.radius = Eigen::Vector3d(0.1, 0.2, 0.3);
+  s.edges = {{0, 1}, {1, 2}};
+  scene.skeletons.push_back(s);
+  return scene;
+}
+
+TEST(GltfExport, round_trip_through_tinygltf) {
+  const Scene scene = labelled_scene_with_skeleton();
+  const std::vector<std::uint8_t> bytes = encode_glb(scene);
+  ASSERT_GE(bytes.size(), 12u);
+  EXPECT_EQ(std::memcmp(bytes.data(), "glTF", 4), 0);
+  const tinygltf::Model m = load(bytes);
+  ASSERT_EQ(m.scenes.size(), 1u);
+  EXPECT_EQ(m.scenes[0].nodes.size(), 3u);
+
+  const tinygltf::Node* labels = find_node(m, "labels");
+  ASSERT_NE(labels, nullptr);
+  const auto& prim = m.meshes[static_cast<std::size_t>(labels->mesh)].primitives.at(0);
+  EXPECT_EQ(prim.mode, TINYGLTF_MODE_TRIANGLES);
+  const auto& pos = m.accessors[static_cast<std::size_t>(prim.attributes.at("POSITION"))];
+  EXPECT_EQ(pos.count, static_cast<std::size_t>(3 * scene.meshes[0].mesh.n_faces()));
+  ASSERT_EQ(pos.minValues.size(), 3u);
+  EXPECT_NEAR(pos.minValues[0], 0.0, 1e-6);
+  EXPECT_NEAR(pos.maxValues[2], 1.0, 1e-6);
+  // Per-face colours survive: the 6th face's three vertices carry its colour.
+  const auto& col = m.accessors[static_cast<std::size_t>(prim.attributes.at("COLOR_0"))];
+  EXPECT_TRUE(col.normalized);
+  const auto& view = m.bufferViews[static_cast<std::size_t>(col.bufferView)];
+  const unsigned char* c = m.buffers[0].data.data() + view.byteOffset + col.byteOffset + 4 * (3 * 5 + 2);
+  EXPECT_EQ(c[0], 5);
+  EXPECT_EQ(c[1], 100);
+  EXPECT_EQ(c[2], 200);
+
+  const tinygltf::Node* ghost = find_node(m, "mesh");
+  ASSERT_NE(ghost, nullptr);
+  const auto& gm = m.materials[static_cast<std::size_t>(m.meshes[static_cast<std::size_t>(ghost->mesh)].primitives[0].material)];
+  EXPECT_EQ(gm.alphaMode, "BLEND");
+  EXPECT_NEAR(gm.pbrMetallicRoughness.baseColorFactor[3], 0.4, 1e-12);
+
+  const tinygltf::Node* sk = find_node(m, "skeleton");
+  ASSERT_NE(sk, nullptr);
+  const auto& prims = m.meshes[static_cast<std::size_t>(sk->mesh)].primitives;
+  ASSERT_EQ(prims.size(), 2u);
+  EXPECT_EQ(prims[0].mode, TINYGLTF_MODE_LINE);
+  EXPECT_EQ(m.accessors[static_cast<std::size_t>(prims[0].indices)].count, 4u);
+  EXPECT_EQ(prims[1].mode, TINYGLTF_MODE_POINTS);
+  const auto& radius = m.accessors[static_cast<std::size_t>(prims[1].attributes.at("_RADIUS"))];
+  const auto& rv = m.bufferViews[static_cast<std::size_t>(radius.bufferView)];
+  float r2 = 0.0f;
+  std::memcpy(&r2, m.buffers[0].data.data() + rv.byteOffset + 2 * sizeof(float), sizeof(float));
+  EXPECT_FLOAT_EQ(r2, 0.3f);
+}
+
+TEST(GltfExport, bad_scenes_throw) {
+  EXPECT_THROW(encode_glb(Scene{}), InvalidInputError);
+  Scene scene = labelled_scene_with_skeleton();
+  scene.skeletons[0].edges.push_back({0, 7});
+  EXPECT_THROW(encode_glb(scene), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace polyskel::render
