@@ -32,6 +32,7 @@ struct PolycubeArguments {
   std::string strategy = "auto";
   bool as_json = false;
   polycut::PolycubeLabelingOptions options;
+  polycut::PolycubeVolumeOptions volume;
 };
 
 io::FaceColors label_colors(const polycut::Labeling& labels) {
@@ -106,7 +107,8 @@ int run_polycube(PolycubeArguments& a) {
 
   std::optional<polycut::PolycubeVolumeResult> volume;
   if (a.stage != "labeling" && result.converged) {
-    volume = polycut::run_polycube_volume(result.surface, result.labels, {}, progress_callback());
+    a.volume.build_hex_mesh = a.stage == "hex";
+    volume = polycut::run_polycube_volume(result.surface, result.labels, a.volume, progress_callback());
     times.insert(times.end(), volume->times.begin(), volume->times.end());
     report["polycube"] = {{"charts", volume->n_charts},
                           {"corners", volume->n_corners},
@@ -115,8 +117,31 @@ int run_polycube(PolycubeArguments& a) {
                           {"planarity_residual_rel", volume->planarity_residual_rel},
                           {"inverted_tets", volume->n_inverted_tets},
                           {"flipped_triangles", volume->n_flipped_faces},
-                          {"tets", volume->tets.T.rows()}};
-    if (a.stage == "hex") report["hex"] = {{"status", "not implemented yet: stops after the PolyCube"}};
+                          {"tets", volume->tets.T.rows()},
+                          {"angle_distortion", volume->distortion.angle},
+                          {"area_distortion", volume->distortion.area},
+                          {"stretch", volume->distortion.stretch},
+                          {"distortion_degenerate_triangles", volume->distortion.n_degenerate}};
+    if (volume->has_hex) {
+      const auto& q = volume->quantized;
+      const auto& hq = volume->hex_quality;
+      report["hex"] = {{"hex_size", q.hex_size},
+                       {"hexes", volume->hex.hexes.H.rows()},
+                       {"vertices", volume->hex.hexes.V.rows()},
+                       {"boundary_quads", volume->hex.boundary_quads.rows()},
+                       {"quantised_planes_shifted", q.n_planes_shifted},
+                       {"quantised_inverted_tets", q.n_inverted_tets},
+                       {"quantised_flipped_triangles", q.n_flipped_faces},
+                       {"unlocated_vertices", volume->hex.n_unlocated_vertices},
+                       {"scaled_jacobian_min", hq.min},
+                       {"scaled_jacobian_mean", hq.mean},
+                       {"scaled_jacobian_p01", hq.p01},
+                       {"inverted_hexes", hq.n_inverted},
+                       {"hausdorff_rel", volume->hausdorff_rel},
+                       {"surface_to_hex_rel", volume->hausdorff.surface_to_boundary / volume->input_diagonal},
+                       {"hex_to_surface_rel", volume->hausdorff.boundary_to_surface / volume->input_diagonal},
+                       {"hex_to_surface_mean_rel", volume->hausdorff.mean_boundary_to_surface / volume->input_diagonal}};
+    }
   }
   report["seconds"] = times_json(times);
   report["seconds"]["total"] = total.seconds();
@@ -130,6 +155,10 @@ int run_polycube(PolycubeArguments& a) {
   if (volume) {
     io::write_obj(dir / "polycube.obj", volume->polycube);
     io::write_medit(dir / "polycube_tets.mesh", volume->polycube_tets);
+    if (volume->has_hex) {
+      io::write_medit(dir / "hex.mesh", volume->hex.hexes, volume->hex.boundary_quads);
+      io::write_vtk(dir / "hex.vtk", volume->hex.hexes, {{"scaled_jacobian", volume->hex_scaled_jacobian}});
+    }
   }
   write_text_atomically(dir / "report.json", report.dump(2) + "\n");
 
@@ -187,6 +216,11 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
   command->add_option("--max-iterations", hc.max_iterations, "hill-climbing iteration cap")
       ->check(CLI::PositiveNumber)->capture_default_str();
   command->add_option("--max-seconds", hc.max_seconds, "hill-climbing time cap")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  command->add_option("--hex-size", a->volume.quantization.hex_size,
+                      "hex edge length in input units (0: from --hex-count)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  command->add_option("--hex-count", a->volume.quantization.target_hex_count, "hex count aimed at when --hex-size is 0")
       ->check(CLI::PositiveNumber)->capture_default_str();
   command->add_flag("!--no-refine", a->options.refine_when_needed, "never refine a mesh too coarse to label");
   command->add_flag("--json", a->as_json, "print the report as JSON on stdout");

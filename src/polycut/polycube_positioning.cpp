@@ -77,11 +77,15 @@ PolycubePositioningResult position_polycube(const TriMesh& surface, const TetMes
   for (int p = 0; p < charts.n_planes(); ++p)
     result.planes[static_cast<size_t>(p)] = {charts.plane_axis[static_cast<size_t>(p)], plane_coordinates(p)};
   result.planarity_residual = planarity_residual(result.V, charts, result.planes);
+  result.n_flipped_faces = count_flipped_faces(result.V, surface.F, labeling);
+  // With flipped surface triangles the tets resting on them cannot be untangled by interior moves,
+  // and the surface map re-solves the whole interior anyway: untangle only a clean surface.
   const detail::UntangleStats untangling =
-      detail::untangle_free_vertices(volume.tets.T, volume.n_surface_vertices, result.V, options.max_untangle_sweeps);
+      result.n_flipped_faces == 0
+          ? detail::untangle_free_vertices(volume.tets.T, volume.n_surface_vertices, result.V, options.max_untangle_sweeps)
+          : detail::UntangleStats{count_inverted_tets(result.V, volume.tets.T), 0, 0};
   result.n_inverted_tets_before_untangling = untangling.n_inverted_before;
   result.n_inverted_tets = count_inverted_tets(result.V, volume.tets.T);
-  result.n_flipped_faces = count_flipped_faces(result.V, surface.F, labeling);
   logger().debug("positioning: normal deviation {:.2f} -> {:.2f} -> {:.2f} deg, inverted tets {} -> {} "
                  "({} untangling sweeps), {} flipped faces",
                  result.normal_deviation_input_deg, result.normal_deviation_deformed_deg,

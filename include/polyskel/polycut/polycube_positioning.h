@@ -30,8 +30,9 @@ struct PolycubePositioningOptions {
   double soft_planarity_weight = 10.0;
   /// Rotation + hard-planarity solves (§2.5, "the final solution").
   int n_hard_iterations = 1;
-  /// Sweeps of interior-vertex untangling when the hard solve leaves inverted tets (0 = none).
-  /// Not in the thesis; the surface (the exact PolyCube) does not move.
+  /// Sweeps of interior-vertex untangling when the hard solve leaves inverted tets (0 = none),
+  /// done only when no surface triangle is flipped (else the surface map re-solves the interior),
+  /// and stopped after 12 sweeps without progress. Not in the thesis; the surface does not move.
   int max_untangle_sweeps = 200;
   /// @throws InvalidInputError naming the field.
   void validate() const;

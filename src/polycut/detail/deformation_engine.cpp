@@ -197,7 +197,6 @@ DeformationEngine::DeformationEngine(const Eigen::MatrixX3i& F, const TetMesh& t
     }
     chart_laplacian_[static_cast<size_t>(axis)] = laplacian_of_edges(n_vertices_, chart_edges, 0.5);
   }
-  build_rotation_field();
 }
 
 void DeformationEngine::build_rotation_field() {
@@ -232,7 +231,11 @@ void DeformationEngine::build_rotation_field() {
   if (n_free > 0) rotation_solver_.factorize(L_ff, "rotation propagation");
 }
 
-Rotations DeformationEngine::rotations(const Eigen::MatrixX3d& U) const {
+Rotations DeformationEngine::rotations(const Eigen::MatrixX3d& U) {
+  if (!has_rotation_field_) {
+    build_rotation_field();  // on first use: the surface-map engine never needs it
+    has_rotation_field_ = true;
+  }
   // Area-weighted normals of the chart-interior vertices at the current geometry.
   Eigen::MatrixX3d N = Eigen::MatrixX3d::Zero(n_vertices_, 3);
   for (int f = 0; f < F_.rows(); ++f) {
@@ -292,9 +295,11 @@ Eigen::MatrixX3d DeformationEngine::solve_soft_planar(const Eigen::MatrixX3d& U,
   auto it = soft_solvers_.find(weight);
   if (it == soft_solvers_.end()) {
     std::array<SpdSolver, 3> solvers;
+    // Chart edges are tet edges: all three systems (and Eq. 2.4's) share one sparsity pattern.
     for (int axis = 0; axis < 3; ++axis)
       solvers[static_cast<size_t>(axis)].factorize(
-          pinned(laplacian_ + weight * chart_laplacian_[static_cast<size_t>(axis)], 0), "Eq. 2.4 + soft planarity");
+          pinned(laplacian_ + weight * chart_laplacian_[static_cast<size_t>(axis)], 0), "Eq. 2.4 + soft planarity",
+          axis > 0 ? &solvers[static_cast<size_t>(axis - 1)] : (has_free_solver_ ? &free_solver_ : nullptr));
     it = soft_solvers_.emplace(weight, std::move(solvers)).first;
   }
   Eigen::MatrixX3d b = edge_rhs(U, R);

@@ -53,7 +53,8 @@ class DeformationEngine {
   /// Per-vertex rotations at geometry U (§2.4.3): the minimum rotation taking the normal of each
   /// chart-interior vertex to its label direction, propagated harmonically over the tet graph to
   /// chart-boundary and interior vertices and projected back onto SO(3).
-  [[nodiscard]] Rotations rotations(const Eigen::MatrixX3d& U) const;
+  /// @throws InvalidInputError (first call) when the labelling has no chart-interior vertex.
+  [[nodiscard]] Rotations rotations(const Eigen::MatrixX3d& U);
 
   /// Eq. 2.4 with edge vectors of U rotated by `R`: returns the new positions.
   [[nodiscard]] Eigen::MatrixX3d solve_free(const Eigen::MatrixX3d& U, const Rotations& R);
@@ -88,6 +89,7 @@ class DeformationEngine {
   std::vector<int> constrained_, free_, free_index_;
   Eigen::SparseMatrix<double> free_constrained_;  // L_FC
   SpdSolver rotation_solver_;                     // L_FF
+  bool has_rotation_field_ = false;
   bool has_free_solver_ = false;
   SpdSolver free_solver_;
   std::map<double, std::array<SpdSolver, 3>> soft_solvers_;

@@ -138,7 +138,7 @@ void relax_vertex(Eigen::MatrixX3d& V, const Tets& T, const Star& star, int v) {
 
 }  // namespace
 
-UntangleStats untangle_free_vertices(const Tets& T, int n_fixed, Eigen::MatrixX3d& V, int max_sweeps) {
+UntangleStats untangle_free_vertices(const Tets& T, int n_fixed, Eigen::MatrixX3d& V, int max_sweeps, int patience) {
   UntangleStats stats;
   const auto n_vertices = static_cast<int>(V.rows());
   auto inverted_tets = [&] {
@@ -149,13 +149,23 @@ UntangleStats untangle_free_vertices(const Tets& T, int n_fixed, Eigen::MatrixX3
   };
   std::vector<int> inverted = inverted_tets();
   stats.n_inverted_before = static_cast<int>(inverted.size());
-  if (inverted.empty()) return stats;
+  auto movable = [&](const std::vector<int>& tets) {
+    int n = 0;
+    for (int t : tets) n += T.row(t).maxCoeff() >= n_fixed ? 1 : 0;
+    return n;
+  };
+  if (movable(inverted) == 0) {
+    stats.n_inverted_after = stats.n_inverted_before;
+    return stats;  // nothing a free vertex could fix
+  }
   const Star star = vertex_stars(T, n_vertices);
   std::vector<char> active(static_cast<size_t>(n_vertices), 0);
   // The free vertices of the inverted tets, grown by one ring every few sweeps that do not succeed.
   for (int t : inverted)
     for (int k = 0; k < 4; ++k) active[static_cast<size_t>(T(t, k))] = 1;
-  for (stats.n_sweeps = 0; stats.n_sweeps < max_sweeps && !inverted.empty(); ++stats.n_sweeps) {
+  int best = static_cast<int>(inverted.size()), since_best = 0;
+  for (stats.n_sweeps = 0; stats.n_sweeps < max_sweeps && movable(inverted) > 0 && since_best < patience;
+       ++stats.n_sweeps) {
     if (stats.n_sweeps > 0 && stats.n_sweeps % 4 == 0) {
       std::vector<char> grown = active;
       for (int t = 0; t < T.rows(); ++t) {
@@ -169,6 +179,12 @@ UntangleStats untangle_free_vertices(const Tets& T, int n_fixed, Eigen::MatrixX3
     for (int v = n_fixed; v < n_vertices; ++v)
       if (active[static_cast<size_t>(v)] != 0) relax_vertex(V, T, star, v);
     inverted = inverted_tets();
+    if (static_cast<int>(inverted.size()) < best) {
+      best = static_cast<int>(inverted.size());
+      since_best = 0;
+    } else {
+      ++since_best;
+    }
   }
   stats.n_inverted_after = static_cast<int>(inverted.size());
   return stats;

@@ -18,9 +18,11 @@ struct UntangleStats {
   int n_sweeps = 0;
 };
 
-/// Moves vertices >= n_fixed of V, near inverted tets (growing rings), until no tet of T has signed
-/// volume <= 0 or `max_sweeps` sweeps are done. Deterministic (serial, fixed order).
+/// Moves vertices >= n_fixed of V, near inverted tets (growing rings), until no tet of T that has
+/// a free vertex has signed volume <= 0, `max_sweeps` sweeps are done, or `patience` sweeps in a
+/// row did not lower the number of inverted tets (a stall: typically tets resting on a flipped
+/// surface triangle, which no interior move can fix). Deterministic (serial, fixed order).
 UntangleStats untangle_free_vertices(const Eigen::Matrix<int, Eigen::Dynamic, 4>& T, int n_fixed,
-                                     Eigen::MatrixX3d& V, int max_sweeps);
+                                     Eigen::MatrixX3d& V, int max_sweeps, int patience = 12);
 
 }  // namespace polyskel::polycut::detail
