@@ -201,7 +201,7 @@ void draw_skeleton(const SkeletonLayer& layer, int k, const OrthoCamera& camera,
         const Eigen::Vector3f normal(static_cast<float>(dx), static_cast<float>(-dy), static_cast<float>(h));
         const double shade = options.ambient + (1.0 - options.ambient) * std::max(0.0f, normal.dot(light_cam));
         write(x, y, depth[static_cast<std::size_t>(v)] - h * rad * ps - hw * ps, scale_color(layer.node_color, shade),
-              region_id(2, k, v));
+              region_id(2, k, 0));
       }
   }
 }

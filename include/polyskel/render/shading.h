@@ -49,7 +49,7 @@ struct SkeletonLayer {
   Rgb8 edge_color = {150, 20, 30};
   Rgb8 node_color = {245, 150, 30};
   double line_width_px = 3.0;   ///< full edge width in pixels of the final image
-  double node_scale = 0.3;      ///< sphere radius = node_scale * maximal-ball radius
+  double node_scale = 0.15;     ///< sphere radius = node_scale * maximal-ball radius
   double min_node_px = 2.0;     ///< spheres never smaller than this radius (pixels); also for unknown radii
 };
 

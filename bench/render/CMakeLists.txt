@@ -1,0 +1,3 @@
+add_executable(polyskel_bench_render bench_render.cpp)
+target_include_directories(polyskel_bench_render PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(polyskel_bench_render PRIVATE polyskel::render polyskel_test_support benchmark::benchmark)
