@@ -147,6 +147,64 @@ MaskImage medial_axis(const MaskImage& mask, const DistanceField& field, const M
   return out;
 }
 
+int fill_small_holes(MaskImage& mask, std::int64_t max_area) {
+  if (mask.empty() || max_area <= 0) return 0;
+  // Background components, 4-connected (the dual of the 8-connected foreground), by one
+  // deterministic scan with a union-find over row runs.
+  const int W = mask.width, H = mask.height;
+  std::vector<int> label(static_cast<std::size_t>(W) * H, -1);
+  std::vector<int> parent;
+  std::vector<std::int64_t> area;
+  std::vector<std::uint8_t> border;
+  const auto find = [&](int a) {
+    while (parent[static_cast<std::size_t>(a)] != a)
+      a = parent[static_cast<std::size_t>(a)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(a)])];
+    return a;
+  };
+  const auto unite = [&](int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return;
+    if (b < a) std::swap(a, b);
+    parent[static_cast<std::size_t>(b)] = a;
+    area[static_cast<std::size_t>(a)] += area[static_cast<std::size_t>(b)];
+    border[static_cast<std::size_t>(a)] |= border[static_cast<std::size_t>(b)];
+  };
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      if (mask(x, y)) continue;
+      const std::size_t i = static_cast<std::size_t>(y) * W + x;
+      const bool on_border = x == 0 || y == 0 || x == W - 1 || y == H - 1;
+      const int left = x > 0 ? label[i - 1] : -1, up = y > 0 ? label[i - static_cast<std::size_t>(W)] : -1;
+      int l = left >= 0 ? left : up;
+      if (l < 0) {
+        l = static_cast<int>(parent.size());
+        parent.push_back(l);
+        area.push_back(0);
+        border.push_back(0);
+      }
+      label[i] = l;
+      const int r = find(l);
+      ++area[static_cast<std::size_t>(r)];
+      if (on_border) border[static_cast<std::size_t>(r)] = 1;
+      if (left >= 0 && up >= 0) unite(left, up);
+    }
+  std::vector<std::uint8_t> fill(parent.size(), 0);
+  int filled = 0;
+  for (std::size_t c = 0; c < parent.size(); ++c)
+    if (find(static_cast<int>(c)) == static_cast<int>(c) && !border[c] && area[c] <= max_area) {
+      fill[c] = 1;
+      ++filled;
+    }
+  if (filled == 0) return 0;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x) {
+      const int l = label[static_cast<std::size_t>(y) * W + x];
+      if (l >= 0 && fill[static_cast<std::size_t>(find(l))]) mask(x, y) = 1;
+    }
+  return filled;
+}
+
 std::vector<Contour> find_contours(const MaskImage& mask) {
   if (mask.empty()) return {};
   cv::Mat padded(mask.height + 2, mask.width + 2, CV_8U, cv::Scalar(0));

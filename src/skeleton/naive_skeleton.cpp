@@ -35,6 +35,9 @@ void NaiveSkeletonOptions::validate() const {
   if (mesh_closing_px < 0 || mesh_closing_px > 64) fail(fmt::format("mesh_closing_px must be in [0, 64] (got {})", mesh_closing_px));
   if (min_views < 1 || min_views > 1000) fail(fmt::format("min_views must be in [1, 1000] (got {})", min_views));
   if (!(zone_scale > 0.0 && zone_scale <= 10.0)) fail(fmt::format("zone_scale must be in (0, 10] (got {})", zone_scale));
+  if (!(hole_scale >= 0.0 && hole_scale <= 100.0)) fail(fmt::format("hole_scale must be in [0, 100] (got {})", hole_scale));
+  if (!(min_component_fraction >= 0.0 && min_component_fraction <= 1.0))
+    fail(fmt::format("min_component_fraction must be in [0, 1] (got {})", min_component_fraction));
   medial_axis.validate();
   point_silhouette.validate();
   smoothing.validate();
@@ -143,8 +146,12 @@ class PartSkeletonizer {
       const geometry::TopologyReport topo = geometry::compute_topology_report(part);
       if (topo.closed && topo.edge_manifold && topo.vertex_manifold) genus_ = topo.genus;
     }
-    if (points_) spacing_ = o.point_silhouette.spacing ? *o.point_silhouette.spacing
-                                                       : render::estimate_point_spacing(local_.V);
+    if (points_) {
+      spacing_ = o.point_silhouette.spacing ? *o.point_silhouette.spacing : render::estimate_point_spacing(local_.V);
+      // §5.1.5: the splats follow the density of the cloud, locally (scans are rarely uniform).
+      local_spacing_ = detail::local_point_spacing(local_.V, 6, spacing_);
+      for (double& l : local_spacing_) l = std::max(l, spacing_);
+    }
     const double radius = local_.V.rowwise().norm().maxCoeff();
     const double side = 2.0 * radius / (scales.pixel_size * (1.0 - 2.0 * o.margin));
     image_size_ = std::clamp(static_cast<int>(std::ceil(side)), 16, o.resolution);
@@ -176,13 +183,9 @@ class PartSkeletonizer {
     t.reset();
     carve_visual_hull(pairs, grid);
     if (!points_ && o_.carve_solid) {
-      // The solid must not split the hull (a part thinner than the grid can vanish from it):
-      // then the visual hull alone is used, as in the thesis.
-      detail::VoxelGrid carved = grid;
-      carve_outside_solid(carved);
-      if (detail::hull_components(carved) <= detail::hull_components(grid)) grid = std::move(carved);
-      else logger().debug("naive skeleton: the solid splits the visual hull; using the hull alone");
+      carve_outside_solid(grid);
     }
+    detail::drop_small_components(grid, o_.min_component_fraction);
     count_voxels(grid);
     add_time("visual_hull", t.seconds());
     report_progress(progress, "skeleton", 0.7);
@@ -217,12 +220,34 @@ class PartSkeletonizer {
   }
 
   MaskImage silhouette(const OrthoCamera& camera) const {
-    // Noisy or sliver triangles can miss pixel centres and leave pinholes, each of which would
-    // grow its own medial axis: a one-pixel closing removes them (holes wider than 2 px stay).
-    if (!points_) return render::close_mask(render::render_silhouette(local_, camera), o_.mesh_closing_px);
-    render::PointSilhouetteOptions po = o_.point_silhouette;
-    po.spacing = spacing_;
-    return render::render_point_silhouette(local_.V, camera, po);
+    MaskImage mask;
+    double gap_px = 0.0;  // the scale below which a hole is sampling, not shape
+    if (!points_) {
+      mask = render::close_mask(render::render_silhouette(local_, camera), o_.mesh_closing_px);
+    } else {
+      // Each point splatted with a disc that follows its local spacing, then the closing of
+      // §5.1.5 with the typical spacing.
+      mask = MaskImage(camera.width, camera.height, 0);
+      const double px = camera.pixel_size;
+      for (Eigen::Index i = 0; i < local_.V.rows(); ++i) {
+        const Eigen::Vector2d uv = camera.project(local_.V.row(i).transpose());
+        const double r = std::max(0.5, o_.point_silhouette.splat_radius_factor * local_spacing_[static_cast<std::size_t>(i)] / px);
+        const int ir = static_cast<int>(std::ceil(r));
+        const int cx = static_cast<int>(std::floor(uv.x())), cy = static_cast<int>(std::floor(uv.y()));
+        for (int y = cy - ir; y <= cy + ir; ++y)
+          for (int x = cx - ir; x <= cx + ir; ++x) {
+            const double dx = x + 0.5 - uv.x(), dy = y + 0.5 - uv.y();
+            if (mask.contains(x, y) && dx * dx + dy * dy <= r * r) mask(x, y) = 1;
+          }
+      }
+      mask = render::close_mask(mask, static_cast<int>(std::ceil(o_.point_silhouette.closing_radius_factor * spacing_ / px)));
+      gap_px = o_.hole_scale * spacing_ / px;
+    }
+    // A hole narrower than a voxel cannot be a tunnel of the grid (the hull test tolerates half a
+    // voxel diagonal), and gaps between samples are not holes of the shape.
+    const double scale_px = std::max(scales_.voxel_size / camera.pixel_size, gap_px);
+    fill_small_holes(mask, static_cast<std::int64_t>(std::floor(M_PI * scale_px * scale_px)));
+    return mask;
   }
 
   // §5.1.1: the second camera looks along the least principal component of the first
@@ -369,11 +394,14 @@ class PartSkeletonizer {
   // Where the surface is closed, a voxel centre is inside the solid when an odd number of
   // surface layers lies in front of it along the grid's z columns (parity). Columns with an odd
   // number of layers cross an open surface and are left to the visual hull alone.
+  // Parts thinner than a voxel contain no voxel centre: there the voxels the surface passes
+  // through stand for them. Of those, only the ones a thin part needs are kept (see
+  // keep_connected_surface), so the skeleton stays inside thick parts.
   void carve_outside_solid(detail::VoxelGrid& g) const {
     const Vec3 center = g.origin + 0.5 * g.h * Vec3(g.nx, g.ny, g.nz);
     OrthoCamera cam = render::from_frame(Vec3(1, 0, 0), Vec3(0, 1, 0), center, g.h, g.nx, g.ny);
     const auto layers = render::render_depth_layers(local_, cam);
-    std::vector<std::uint8_t> solid(g.size(), 1), surface(g.size(), 0);
+    std::vector<std::uint8_t> solid(g.size(), 1);
     tbb::parallel_for(0, g.ny, [&](int row) {
       for (int x = 0; x < g.nx; ++x) {
         const auto& depths = layers[static_cast<std::size_t>(row) * g.nx + x];
@@ -386,37 +414,40 @@ class PartSkeletonizer {
           const auto in_front = std::lower_bound(depths.begin(), depths.end(), static_cast<float>(depth)) - depths.begin();
           if (in_front % 2 == 0) solid[static_cast<std::size_t>(i)] = 0;
         }
-        for (const float d : depths) {
-          const std::int64_t i = g.locate(cam.unproject(x + 0.5, row + 0.5, d));
-          if (i >= 0) surface[static_cast<std::size_t>(i)] = 1;
-        }
       }
     });
-    // A part thinner than a voxel contains no voxel centre: there, the voxels its surface passes
-    // through (with no solid voxel around) stand for it, so that it stays connected.
-    tbb::parallel_for(0, g.nz, [&](int z) {
-      for (int y = 0; y < g.ny; ++y)
-        for (int x = 0; x < g.nx; ++x) {
-          const auto i = static_cast<std::size_t>(g.index(x, y, z));
-          if (!g.hull[i]) continue;
-          bool keep = solid[i] != 0;
-          if (!keep && surface[i]) {
-            bool solid_near = false;
-            for (int dz = -1; dz <= 1 && !solid_near; ++dz)
-              for (int dy = -1; dy <= 1 && !solid_near; ++dy)
-                for (int dx = -1; dx <= 1 && !solid_near; ++dx) {
-                  const int a = x + dx, b = y + dy, c = z + dz;
-                  solid_near = a >= 0 && b >= 0 && c >= 0 && a < g.nx && b < g.ny && c < g.nz &&
-                               solid[static_cast<std::size_t>(g.index(a, b, c))];
-                }
-            keep = !solid_near;
-          }
-          if (!keep) {
-            g.hull[i] = 0;
-            g.votes[i] = g.views[i] = 0;
-          }
+    for (std::size_t i = 0; i < g.size(); ++i) solid[i] = solid[i] && g.hull[i];
+    const std::vector<std::uint8_t> keep = detail::keep_connected_surface(g, solid, surface_voxels(g));
+    std::size_t kept = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) kept += keep[i];
+    if (kept == 0) return;  // nothing of the solid at this resolution: the visual hull alone
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      if (keep[i] && !g.hull[i]) {  // a surface connector outside the dilated hull: no votes
+        g.hull[i] = 1;
+        g.votes[i] = g.views[i] = 0;
+      } else if (!keep[i]) {
+        g.hull[i] = 0;
+        g.votes[i] = g.views[i] = 0;
+      }
+    }
+  }
+
+  // Voxels the surface passes through: every triangle sampled at most half a voxel apart, so a
+  // connected surface gives a 26-connected set of voxels.
+  std::vector<std::uint8_t> surface_voxels(const detail::VoxelGrid& g) const {
+    std::vector<std::uint8_t> surface(g.size(), 0);
+    for (int f = 0; f < local_.n_faces(); ++f) {
+      const Vec3 a = local_.vertex(local_.F(f, 0)), b = local_.vertex(local_.F(f, 1)), c = local_.vertex(local_.F(f, 2));
+      const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+      const int n = std::max(1, static_cast<int>(std::ceil(2.0 * longest / g.h)));
+      for (int i = 0; i <= n; ++i)
+        for (int j = 0; i + j <= n; ++j) {
+          const Vec3 p = a + (b - a) * (static_cast<double>(i) / n) + (c - a) * (static_cast<double>(j) / n);
+          const std::int64_t v = g.locate(p);
+          if (v >= 0) surface[static_cast<std::size_t>(v)] = 1;
         }
-    });
+    }
+    return surface;
   }
 
   const NaiveSkeletonOptions& o_;
@@ -427,6 +458,7 @@ class PartSkeletonizer {
   TriMesh local_;
   bool points_ = false;
   double spacing_ = 0.0;
+  std::vector<double> local_spacing_;
   int image_size_ = 0;
   int genus_ = -1;
 };

@@ -6,6 +6,10 @@
 #include <algorithm>
 #include <map>
 #include <numeric>
+#include <unordered_map>
+
+#include <tbb/parallel_for.h>
+#include <cmath>
 
 namespace polyskel::skeleton::detail {
 
@@ -51,6 +55,50 @@ Frame pca_frame(const TriMesh& shape) {
   const Vec3 mid = 0.5 * (local.colwise().minCoeff() + local.colwise().maxCoeff()).transpose();
   frame.origin = frame.to_world(mid);
   return frame;
+}
+
+std::vector<double> local_point_spacing(const Eigen::MatrixX3d& points, int k, double fallback) {
+  const Eigen::Index n = points.rows();
+  std::vector<double> out(static_cast<std::size_t>(n), fallback);
+  if (n < 2 || k < 1 || !(fallback > 0.0)) return out;
+  // Cells of twice the fallback (the typical spacing): the k-th neighbour of a point sampled at
+  // up to ~2x the typical step lies in the 5^3 cells around it.
+  const Eigen::RowVector3d lo = points.colwise().minCoeff();
+  const double cell = 2.0 * fallback;
+  using Key = std::int64_t;
+  const auto key_of = [&](const Eigen::RowVector3d& p, int dx, int dy, int dz) -> Key {
+    const Key x = static_cast<Key>(std::floor((p.x() - lo.x()) / cell)) + dx;
+    const Key y = static_cast<Key>(std::floor((p.y() - lo.y()) / cell)) + dy;
+    const Key z = static_cast<Key>(std::floor((p.z() - lo.z()) / cell)) + dz;
+    return (x * 2097152 + y) * 2097152 + z;
+  };
+  std::unordered_map<Key, std::vector<Eigen::Index>> grid;
+  grid.reserve(static_cast<std::size_t>(n));
+  for (Eigen::Index i = 0; i < n; ++i) grid[key_of(points.row(i), 0, 0, 0)].push_back(i);
+  const double to_step = 1.0 / std::sqrt(static_cast<double>(k) / M_PI);
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n, 512), [&](const auto& range) {
+    std::vector<double> d2;
+    for (Eigen::Index i = range.begin(); i < range.end(); ++i) {
+      const Eigen::RowVector3d p = points.row(i);
+      d2.clear();
+      for (int dx = -2; dx <= 2; ++dx)
+        for (int dy = -2; dy <= 2; ++dy)
+          for (int dz = -2; dz <= 2; ++dz) {
+            const auto it = grid.find(key_of(p, dx, dy, dz));
+            if (it == grid.end()) continue;
+            for (const Eigen::Index j : it->second) {
+              const double d = (points.row(j) - p).squaredNorm();
+              if (d > 0.0) d2.push_back(d);
+            }
+          }
+      if (static_cast<int>(d2.size()) < k) continue;
+      std::nth_element(d2.begin(), d2.begin() + (k - 1), d2.end());
+      const double step = std::sqrt(d2[static_cast<std::size_t>(k) - 1]) * to_step;
+      // Beyond the search radius the k-th neighbour may be missed: cap at what the cells see.
+      out[static_cast<std::size_t>(i)] = std::min(step, 2.0 * cell * to_step);
+    }
+  });
+  return out;
 }
 
 namespace {

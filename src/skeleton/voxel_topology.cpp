@@ -10,6 +10,8 @@
 #include <queue>
 #include <tuple>
 
+#include <tbb/parallel_for.h>
+
 #include "polyskel/core/error.h"
 
 namespace polyskel::skeleton::detail {
@@ -464,9 +466,48 @@ SkeletonGraph extract(const WorkGraph& w) {
 
 }  // namespace
 
-int hull_first_betti(const VoxelGrid& g) {
+namespace {
+
+// 3D morphology with the 3 x 3 x 3 cube (26-neighbourhood); outside the grid is empty.
+std::vector<std::uint8_t> morph(const VoxelGrid& g, const std::vector<std::uint8_t>& in, bool dilate) {
+  std::vector<std::uint8_t> out(in.size(), 0);
+  tbb::parallel_for(0, g.nz, [&](int z) {
+    for (int y = 0; y < g.ny; ++y)
+      for (int x = 0; x < g.nx; ++x) {
+        bool any = false, all = true;
+        for (int dz = -1; dz <= 1; ++dz)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int a = x + dx, b = y + dy, c = z + dz;
+              const bool v = a >= 0 && b >= 0 && c >= 0 && a < g.nx && b < g.ny && c < g.nz &&
+                             in[static_cast<std::size_t>(g.index(a, b, c))];
+              any = any || v;
+              all = all && v;
+            }
+        out[static_cast<std::size_t>(g.index(x, y, z))] = dilate ? any : all;
+      }
+  });
+  return out;
+}
+
+int first_betti(const VoxelGrid& g, const std::vector<std::uint8_t>& hull);
+
+}  // namespace
+
+int hull_first_betti(const VoxelGrid& g, int closing) {
+  std::vector<std::uint8_t> hull = g.hull;
+  for (int k = 0; k < closing; ++k) hull = morph(g, hull, true);
+  for (int k = 0; k < closing; ++k) hull = morph(g, hull, false);
+  if (closing > 0)  // the closing must not remove the hull itself
+    for (std::size_t i = 0; i < hull.size(); ++i) hull[i] = hull[i] || g.hull[i];
+  return first_betti(g, hull);
+}
+
+namespace {
+
+int first_betti(const VoxelGrid& g, const std::vector<std::uint8_t>& hull) {
   const auto in = [&](int x, int y, int z) {
-    return x >= 0 && y >= 0 && z >= 0 && x < g.nx && y < g.ny && z < g.nz && g.hull[static_cast<std::size_t>(g.index(x, y, z))];
+    return x >= 0 && y >= 0 && z >= 0 && x < g.nx && y < g.ny && z < g.nz && hull[static_cast<std::size_t>(g.index(x, y, z))];
   };
   // Cells of the cubical complex: a lattice cell belongs to it when one of its voxels does.
   std::int64_t chi = 0;
@@ -490,7 +531,7 @@ int hull_first_betti(const VoxelGrid& g) {
   std::vector<std::uint8_t> seen(N, 0);
   std::vector<std::int64_t> stack;
   int b0 = 0, b2 = 0;
-  const auto flood = [&](std::int64_t s, bool hull, int conn) {
+  const auto flood = [&](std::int64_t s, bool in_hull, int conn) {
     bool border = false;
     stack.assign(1, s);
     seen[static_cast<std::size_t>(s)] = 1;
@@ -507,7 +548,7 @@ int hull_first_betti(const VoxelGrid& g) {
             const int a = x + dx, b = y + dy, c = z + dz;
             if (a < 0 || b < 0 || c < 0 || a >= g.nx || b >= g.ny || c >= g.nz) continue;
             const std::int64_t j = g.index(a, b, c);
-            if (seen[static_cast<std::size_t>(j)] || (g.hull[static_cast<std::size_t>(j)] != 0) != hull) continue;
+            if (seen[static_cast<std::size_t>(j)] || (hull[static_cast<std::size_t>(j)] != 0) != in_hull) continue;
             seen[static_cast<std::size_t>(j)] = 1;
             stack.push_back(j);
           }
@@ -516,7 +557,7 @@ int hull_first_betti(const VoxelGrid& g) {
   };
   for (std::size_t i = 0; i < N; ++i) {
     if (seen[i]) continue;
-    if (g.hull[i]) {
+    if (hull[i]) {
       flood(static_cast<std::int64_t>(i), true, 3);
       ++b0;
     } else if (!flood(static_cast<std::int64_t>(i), false, 1)) {
@@ -524,6 +565,114 @@ int hull_first_betti(const VoxelGrid& g) {
     }
   }
   return static_cast<int>(b0 + b2 - chi);
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> keep_connected_surface(const VoxelGrid& g, const std::vector<std::uint8_t>& solid,
+                                                 const std::vector<std::uint8_t>& surface) {
+  const std::size_t N = g.size();
+  std::vector<std::uint8_t> keep(solid);
+  // Solid components (union-find over 26-adjacent solid voxels).
+  std::vector<std::int64_t> root(N, -1);
+  const auto find = [&](std::int64_t a) {
+    while (root[static_cast<std::size_t>(a)] != a)
+      a = root[static_cast<std::size_t>(a)] = root[static_cast<std::size_t>(root[static_cast<std::size_t>(a)])];
+    return a;
+  };
+  const auto unite = [&](std::int64_t a, std::int64_t b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return false;
+    if (b < a) std::swap(a, b);
+    root[static_cast<std::size_t>(b)] = a;
+    return true;
+  };
+  for (std::size_t i = 0; i < N; ++i)
+    if (solid[i]) root[i] = static_cast<std::int64_t>(i);
+  for (std::size_t i = 0; i < N; ++i)
+    if (solid[i])
+      for_each_neighbour(g, static_cast<std::int64_t>(i), [&](std::int64_t j) {
+        if (solid[static_cast<std::size_t>(j)]) unite(static_cast<std::int64_t>(i), j);
+      });
+  // Multi-source BFS from the solid through surface-only voxels.
+  std::vector<std::int32_t> dist(N, -1);
+  std::vector<std::int64_t> parent(N, -1), source(N, -1);
+  std::deque<std::int64_t> queue;
+  for (std::size_t i = 0; i < N; ++i)
+    if (solid[i]) {
+      dist[i] = 0;
+      source[i] = static_cast<std::int64_t>(i);
+      queue.push_back(static_cast<std::int64_t>(i));
+    }
+  while (!queue.empty()) {
+    const std::int64_t i = queue.front();
+    queue.pop_front();
+    for_each_neighbour(g, i, [&](std::int64_t j) {
+      const auto u = static_cast<std::size_t>(j);
+      if (!surface[u] || dist[u] >= 0) return;
+      dist[u] = dist[static_cast<std::size_t>(i)] + 1;
+      parent[u] = i;
+      source[u] = source[static_cast<std::size_t>(i)];
+      queue.push_back(j);
+    });
+  }
+  const auto keep_chain = [&](std::int64_t i) {
+    while (i >= 0 && !keep[static_cast<std::size_t>(i)]) {
+      keep[static_cast<std::size_t>(i)] = 1;
+      i = parent[static_cast<std::size_t>(i)];
+    }
+  };
+  for (std::size_t i = 0; i < N; ++i) {
+    if (surface[i] && dist[i] < 0) keep[i] = 1;  // a surface component with no solid: all of it
+    if (dist[i] >= 2) keep_chain(static_cast<std::int64_t>(i));
+  }
+  // Where fronts of different solid components meet, bridge them.
+  for (std::size_t i = 0; i < N; ++i) {
+    if (dist[i] < 0) continue;
+    for_each_neighbour(g, static_cast<std::int64_t>(i), [&](std::int64_t j) {
+      if (dist[static_cast<std::size_t>(j)] < 0) return;
+      if (!unite(source[i], source[static_cast<std::size_t>(j)])) return;
+      keep_chain(static_cast<std::int64_t>(i));
+      keep_chain(j);
+    });
+  }
+  return keep;
+}
+
+int drop_small_components(VoxelGrid& g, double min_fraction) {
+  std::vector<std::int32_t> comp(g.size(), -1);
+  std::vector<std::size_t> sizes;
+  std::vector<std::int64_t> stack;
+  for (std::size_t s = 0; s < g.size(); ++s) {
+    if (!g.hull[s] || comp[s] >= 0) continue;
+    const auto c = static_cast<std::int32_t>(sizes.size());
+    sizes.push_back(0);
+    comp[s] = c;
+    stack.assign(1, static_cast<std::int64_t>(s));
+    while (!stack.empty()) {
+      const std::int64_t i = stack.back();
+      stack.pop_back();
+      ++sizes.back();
+      for_each_neighbour(g, i, [&](std::int64_t j) {
+        if (g.hull[static_cast<std::size_t>(j)] && comp[static_cast<std::size_t>(j)] < 0) {
+          comp[static_cast<std::size_t>(j)] = c;
+          stack.push_back(j);
+        }
+      });
+    }
+  }
+  if (sizes.size() <= 1) return 0;
+  const std::size_t largest = *std::max_element(sizes.begin(), sizes.end());
+  int dropped = 0;
+  for (const std::size_t n : sizes) dropped += static_cast<double>(n) < min_fraction * static_cast<double>(largest) ? 1 : 0;
+  if (dropped == 0) return 0;
+  for (std::size_t i = 0; i < g.size(); ++i)
+    if (comp[i] >= 0 && static_cast<double>(sizes[static_cast<std::size_t>(comp[i])]) < min_fraction * static_cast<double>(largest)) {
+      g.hull[i] = 0;
+      g.votes[i] = g.views[i] = 0;
+    }
+  return dropped;
 }
 
 int hull_components(const VoxelGrid& g) {
@@ -549,6 +698,30 @@ int hull_components(const VoxelGrid& g) {
   return n;
 }
 
+void clamp_radii_to_hull(SkeletonGraph& graph, const VoxelGrid& g) {
+  tbb::parallel_for(0, graph.n_nodes(), [&](int n) {
+    const Vec3 p = graph.node(n);
+    const double r = graph.radius(n);
+    const Vec3 q = (p - g.origin) / g.h;
+    const int cx = static_cast<int>(std::floor(q.x())), cy = static_cast<int>(std::floor(q.y())),
+              cz = static_cast<int>(std::floor(q.z()));
+    const int reach = static_cast<int>(std::ceil(r / g.h)) + 1;
+    double best2 = std::numeric_limits<double>::infinity();
+    for (int z = cz - reach; z <= cz + reach; ++z)
+      for (int y = cy - reach; y <= cy + reach; ++y)
+        for (int x = cx - reach; x <= cx + reach; ++x) {
+          const bool outside = x < 0 || y < 0 || z < 0 || x >= g.nx || y >= g.ny || z >= g.nz ||
+                               !g.hull[static_cast<std::size_t>(g.index(x, y, z))];
+          if (!outside) continue;
+          const Vec3 c = g.origin + g.h * Vec3(x + 0.5, y + 0.5, z + 0.5);
+          best2 = std::min(best2, (c - p).squaredNorm());
+        }
+    // The boundary lies about half a voxel before the first outside voxel centre.
+    const double bound = std::max(0.5 * g.h, std::sqrt(best2) - 0.5 * g.h);
+    graph.radius(n) = std::min(r, bound);
+  });
+}
+
 SkeletonGraph voxel_skeleton(const VoxelGrid& grid, const TopologyParams& params, TopologyCounts& counts,
                              StageTimes& times) {
   Timer timer;
@@ -565,9 +738,11 @@ SkeletonGraph voxel_skeleton(const VoxelGrid& grid, const TopologyParams& params
   counts.pruned_branches += perceptual_core(w, zone_scale);
   counts.collapsed_branches += collapse_branches(w, zone_scale);
   if (params.loops) counts.loops_closed += recover_loops(w, grid, forest, zone_scale,
-                                                         params.max_loops >= 0 ? params.max_loops : hull_first_betti(grid));
+                                                         params.max_loops >= 0 ? params.max_loops : hull_first_betti(grid, params.betti_closing));
   times.emplace_back("topology", timer.seconds());
-  return extract(w);
+  SkeletonGraph out = extract(w);
+  clamp_radii_to_hull(out, grid);
+  return out;
 }
 
 }  // namespace polyskel::skeleton::detail

@@ -89,5 +89,33 @@ TEST(Contours, annulus_has_an_outer_contour_and_a_hole) {
   EXPECT_EQ(holes, 1);
 }
 
+TEST(FillSmallHoles, fills_pinholes_keeps_large_holes_and_the_outside) {
+  // A 60 x 60 square with a 2 x 2 pinhole, a 3-pixel diagonal crack (4-connected pieces) and a
+  // 20 x 20 hole; a concavity open to the border stays background.
+  MaskImage m(80, 80, 0);
+  for (int y = 10; y < 70; ++y)
+    for (int x = 0; x < 70; ++x) m(x, y) = 1;
+  for (int y = 0; y < 10; ++y) m(30, y) = 0;
+  m(15, 15) = m(16, 15) = m(15, 16) = m(16, 16) = 0;
+  m(60, 60) = m(61, 61) = m(62, 62) = 0;
+  for (int y = 30; y < 50; ++y)
+    for (int x = 30; x < 50; ++x) m(x, y) = 0;
+  for (int y = 40; y < 45; ++y) m(0, y) = 0;  // a notch touching the border
+  MaskImage filled = m;
+  EXPECT_EQ(fill_small_holes(filled, 10), 4);  // the pinhole and the three crack pixels
+  EXPECT_EQ(filled(15, 15), 1);
+  EXPECT_EQ(filled(61, 61), 1);
+  EXPECT_EQ(filled(40, 40), 0);
+  EXPECT_EQ(filled(0, 42), 0);
+  EXPECT_EQ(filled(75, 75), 0);
+  MaskImage all = m;
+  EXPECT_EQ(fill_small_holes(all, 400), 5);
+  EXPECT_EQ(all(40, 40), 1);
+  EXPECT_EQ(all(75, 75), 0);
+  MaskImage none = m;
+  EXPECT_EQ(fill_small_holes(none, 0), 0);
+  EXPECT_EQ(none.pixels, m.pixels);
+}
+
 }  // namespace
 }  // namespace polyskel::skeleton

@@ -96,8 +96,9 @@ TEST(NaiveSkeleton, three_armed_star_has_three_leaves_one_joint) {
   const auto s = compute_stats(result.graph);
   EXPECT_EQ(s.components, 1);
   EXPECT_EQ(s.loops, 0);
-  // Known limitation (issue 4 report): at this test resolution a short spurious branch appears
-  // at the T's corner (4 leaves, 2 joints); the three arms are always there.
+  // Known limitation (docs/skeleton.md): the square end of the stem forks into two short
+  // branches to its corners (leaf radii ~0 there, so the zones of §5.1.4 do not meet); the
+  // three arms are always there.
   EXPECT_GE(s.leaves, 3);
   EXPECT_LE(s.leaves, 4);
   EXPECT_GE(s.joints, 1);
@@ -170,7 +171,7 @@ TEST(NaiveSkeleton, bad_input_throws) {
   o = {};
   o.resolution = 10;
   EXPECT_THROW(o.validate(), InvalidInputError);
-  EXPECT_THROW(parse_skeleton_method("accurate"), InvalidInputError);
+  EXPECT_THROW(parse_skeleton_method("medial"), InvalidInputError);
   EXPECT_EQ(parse_skeleton_method("naive"), SkeletonMethod::Naive);
 }
 

@@ -18,6 +18,7 @@
 /// boundary point jumps across the shape (the "integer medial axis"), with a pruning rule on
 /// the angle the two boundary points subtend, which plays the role of [SdB94]'s pruning.
 
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -52,6 +53,13 @@ struct MedialAxisOptions {
 /// Medial-axis pixels of `mask` (1 = medial). @pre field = distance_transform(mask).
 render::MaskImage medial_axis(const render::MaskImage& mask, const DistanceField& field,
                               const MedialAxisOptions& options = {});
+
+/// Fills the holes of the foreground (4-connected background components that do not touch the
+/// image border) of at most `max_area` pixels, returning the number of holes filled. Holes
+/// smaller than the scale a silhouette is read at (a voxel of the voting grid, the gaps between
+/// splatted samples of a point cloud, pinholes left by noisy triangles) would each grow a ring
+/// of medial axis and a tunnel in the visual hull that the shape does not have.
+int fill_small_holes(render::MaskImage& mask, std::int64_t max_area);
 
 /// A closed boundary curve of the mask (pixel centres, in order).
 struct Contour {

@@ -83,11 +83,19 @@ struct NaiveSkeletonOptions {
   /// or sliver triangles that miss every pixel centre (0: off). Not in the thesis (a GPU
   /// rasterizer has the same sampling; its noise tests had no such holes).
   int mesh_closing_px = 0;
+  /// Point clouds: holes of a silhouette narrower than hole_scale sample spacings (diameter
+  /// 2 * hole_scale) are gaps between samples and are filled. Holes narrower than a voxel are
+  /// filled on every silhouette. Not in the thesis (its closing alone; §5.1.5 notes that the
+  /// element must follow the density).
+  double hole_scale = 3.0;
   /// Zones of influence are balls of radius zone_scale * r (§5.1.4 uses the maximal ball: 1).
   double zone_scale = 1.0;
   /// A voxel voted by fewer stereo pairs is not consistent across views (§5.1: spurious matches
   /// "will be inconsistent along the views"): it may connect branches but never end one.
   int min_views = 2;
+  /// Visual-hull components with fewer voxels than this fraction of the largest are dropped
+  /// (outliers, sampling debris; a connected part gives one component). Not in the thesis.
+  double min_component_fraction = 0.01;
   bool recover_loops = true;     ///< loop recovery of §5.1.4 (off: a forest)
   bool carve_solid = true;       ///< meshes: drop hull voxels outside the solid (see above)
   SmoothingOptions smoothing;    ///< final Laplacian smoothing (§5.1.4)

@@ -21,6 +21,11 @@ struct Frame {
 /// positive, then made right-handed by the least axis.
 Frame pca_frame(const TriMesh& shape);
 
+/// Local sample spacing of a point set, per point: the distance to its k-th nearest neighbour
+/// (duplicates skipped) divided by sqrt(k / pi), which is the step 1 / sqrt(density) of a
+/// uniform sampling; `fallback` where fewer than k neighbours lie within the search cells.
+std::vector<double> local_point_spacing(const Eigen::MatrixX3d& points, int k, double fallback);
+
 /// Connected parts of a mesh after welding coincident vertices (see naive_skeleton.h): parts
 /// with less than 0.5% of the area are attached to the part whose bounding box holds them
 /// (dropped otherwise), parts nested inside another part are merged into it, and a mesh whose

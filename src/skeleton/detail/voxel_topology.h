@@ -69,6 +69,7 @@ struct TopologyParams {
   int min_views = 2;
   bool loops = true;
   int max_loops = -1;  ///< known number of tunnels (closed manifold input); -1: the hull's b1
+  int betti_closing = 1;  ///< voxels of closing before the hull's b1 is counted (see hull_first_betti)
 };
 
 /// ORG spanning forest of the hull voxels, weak-leaf pruning, perceptual core extraction,
@@ -79,7 +80,29 @@ SkeletonGraph voxel_skeleton(const VoxelGrid& grid, const TopologyParams& params
 
 /// First Betti number (independent tunnels) of the union of the hull voxels as closed cubes:
 /// b1 = b0 + b2 - chi, chi from the cubical complex, b0 its 26-components, b2 the cavities.
-int hull_first_betti(const VoxelGrid& grid);
+/// Counted after a morphological closing of `closing` voxels (3x3x3 cube): tunnels narrower
+/// than about two voxels are the grid's aliasing of the hull's boundary (the intersection of
+/// 42 dilated extrusions), not tunnels of the shape, which the grid could not resolve anyway.
+int hull_first_betti(const VoxelGrid& grid, int closing = 0);
+
+/// Drops the 26-components of the hull with fewer voxels than min_fraction times the largest
+/// (outliers of a point cloud, sampling gaps); returns how many were dropped.
+int drop_small_components(VoxelGrid& grid, double min_fraction);
+
+/// The voxels to keep of a mesh's visual hull: the `solid` ones (centre inside the mesh) plus the
+/// `surface` ones (crossed by the mesh) that a thin part needs: every surface voxel farther than
+/// one voxel from the solid (a part thinner than a voxel) with its shortest path back to the
+/// solid, every surface component that no solid voxel touches, and, where the solid is split,
+/// the shortest surface paths that reconnect it (multi-source BFS from the solid; where two
+/// fronts of different solid components meet, both paths are kept). Each 26-component of
+/// solid + surface thus stays one component. Deterministic (index order).
+std::vector<std::uint8_t> keep_connected_surface(const VoxelGrid& grid, const std::vector<std::uint8_t>& solid,
+                                                 const std::vector<std::uint8_t>& surface);
+
+/// Caps each node's radius (Eq. 5.5's minimum of silhouette thicknesses, which overlapping parts
+/// inflate in every view that does not separate them) by the node's distance to the boundary of
+/// the voxel set it lies in: a maximal ball cannot leave the (carved) visual hull.
+void clamp_radii_to_hull(SkeletonGraph& graph, const VoxelGrid& grid);
 
 /// Number of 26-connected components of the hull voxels.
 int hull_components(const VoxelGrid& grid);
