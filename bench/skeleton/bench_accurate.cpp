@@ -2,13 +2,14 @@
 // Accurate perceptual skeleton (thesis §5.2) vs CGAL's Mean_curvature_flow_skeletonization on
 // tubes with a known axis (issue 5): torus, trefoil, helix, varying radius; coarse, fine,
 // noisy. Prints time and centredness (skeleton -> true axis, % of the bounding-box diagonal)
-// of both in one run, and writes meshes, ground-truth axes (.gt.xyz) and skeletons to OUTDIR
+// of both in one run (CPU seconds of the process, all threads: the machine is shared), and writes meshes, ground-truth axes (.gt.xyz) and skeletons to OUTDIR
 // for /work/shared/tools/skel_eval.py.
 //
 // usage: polyskel_bench_accurate [OUTDIR] [--no-cgal] [--only NAME] [--method accurate|naive]
 
 #include <fmt/format.h>
 
+#include <ctime>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -112,7 +113,7 @@ int main(int argc, char** argv) {
   }
   std::filesystem::create_directories(out);
   fmt::print("{:<16} {:>6} | {:>8} {:>7} {:>7} {:>5} {:>4} {:>4} {:>5} | {:>8} {:>7} {:>7} {:>5} | {:>6}\n", "mesh", "faces",
-             method + " s", "mean%", "max%", "loops", "comp", "leaf", "joint", "cgal s", "mean%", "max%", "loops", "ratio");
+             method + " cpu", "mean%", "max%", "loops", "comp", "leaf", "joint", "cgal cpu", "mean%", "max%", "loops", "ratio");
   for (const test::AxisTube& s : test::axis_tubes()) {
     if (!only.empty() && s.name.find(only) == std::string::npos) continue;
     for (const std::string& vname : variants) {
@@ -128,25 +129,29 @@ int main(int argc, char** argv) {
       opt.method = skeleton::parse_skeleton_method(method);
       opt.accurate = acc;
       Timer t;
+      const std::clock_t c0 = std::clock();
       const skeleton::SkeletonResult r = skeleton::compute_skeleton(m, opt);
       const double ta = t.seconds();
+      const double cpu_a = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       skeleton::write_skeleton(out / (name + "." + method + ".skel"), r.graph);
       const Centredness ca = centredness(r.graph, s, diag);
       std::string cg = fmt::format("{:>8} {:>7} {:>7} {:>5} | {:>6}", "-", "-", "-", "-", "-");
 #ifdef POLYSKEL_HAVE_CGAL
       if (use_cgal) {
         Timer tc;
+        const std::clock_t c1 = std::clock();
         const skeleton::SkeletonGraph g = cgal_skeleton(m);
-        const double tcg = tc.seconds();
+        const double tcg_wall = tc.seconds();
+        const double tcg = static_cast<double>(std::clock() - c1) / CLOCKS_PER_SEC;
         skeleton::write_skeleton(out / (name + ".cgal.cg"), g);
         const Centredness cc = centredness(g, s, diag);
-        cg = fmt::format("{:>8.3f} {:>7.3f} {:>7.3f} {:>5} | {:>6.1f}", tcg, 100 * cc.mean, 100 * cc.max,
-                         skeleton::compute_stats(g).loops, tcg / ta);
+        cg = fmt::format("{:>8.3f} {:>7.3f} {:>7.3f} {:>5} | {:>6.1f}  (cgal wall {:.2f}s)", tcg, 100 * cc.mean, 100 * cc.max,
+                         skeleton::compute_stats(g).loops, tcg / cpu_a, tcg_wall);
       }
 #endif
       const auto& st = r.graph_stats;
-      fmt::print("{:<16} {:>6} | {:>8.3f} {:>7.3f} {:>7.3f} {:>5} {:>4} {:>4} {:>5} | {}\n", name, m.n_faces(), ta,
-                 100 * ca.mean, 100 * ca.max, st.loops, st.components, st.leaves, st.joints, cg);
+      fmt::print("{:<16} {:>6} | {:>8.3f} {:>7.3f} {:>7.3f} {:>5} {:>4} {:>4} {:>5} | {}  (wall {:.2f}s)\n", name, m.n_faces(), cpu_a,
+                 100 * ca.mean, 100 * ca.max, st.loops, st.components, st.leaves, st.joints, cg, ta);
       if (opt.method == skeleton::SkeletonMethod::Accurate) {
         const auto& a = r.accurate;
         std::string times;

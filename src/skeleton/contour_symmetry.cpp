@@ -126,7 +126,7 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
   const double max_chord = 2.0 * (dt_max / cos_max + 1.0);
 
   // Uniform grid over the samples.
-  const double cell = std::max(4.0, max_chord / 2.0);
+  const double cell = std::max(4.0, std::min(16.0, max_chord / 2.0));
   const int gw = static_cast<int>(std::ceil(W / cell)) + 1, gh = static_cast<int>(std::ceil(H / cell)) + 1;
   std::vector<std::vector<int>> grid(static_cast<std::size_t>(gw) * static_cast<std::size_t>(gh));
   const auto cell_of = [&](const Vector2d& p, int& cx, int& cy) {
@@ -151,7 +151,6 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
   // 1. SLS pairs: roots of psi(b) = (n_a + n_b) . (b - a) on contour segments near a. Per a,
   // the most facing root of each region is kept (roots of one symmetry, e.g. every point of
   // the opposite side of a straight tube, have midpoints within DT tan(angle) of each other).
-  const int span = static_cast<int>(std::ceil(max_chord / cell));
   const double tan_max = std::tan(o.max_chord_angle_deg * M_PI / 180.0);
   struct Root {
     double score;
@@ -160,6 +159,16 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
   std::vector<Root> roots;
   for (int ia = 0; ia < static_cast<int>(samples.size()); ++ia) {
     const Sample& A = samples[static_cast<std::size_t>(ia)];
+    // Longest chord from a: twice the ridge of the distance transform along a's normal (the
+    // largest maximal disc a chord from a can have at its midpoint), widened by the cone.
+    double ridge = 0.0;
+    for (double step = 1.0; step <= 2.0 * dt_max + 2.0; step += 1.0) {
+      const double d = bilinear(dt, A.p + step * A.n);
+      if (d + 1.0 < ridge) break;
+      ridge = std::max(ridge, d);
+    }
+    const double reach = std::min(max_chord, 2.0 * ((ridge + 2.0) / cos_max + 1.0));
+    const int span = static_cast<int>(std::ceil(reach / cell));
     int cx = 0, cy = 0;
     cell_of(A.p, cx, cy);
     roots.clear();
@@ -170,7 +179,7 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
           const Sample& B0 = samples[static_cast<std::size_t>(j)];
           const Vector2d d0 = B0.p - A.p;
           const double l0 = d0.norm();
-          if (l0 < 2.0 || l0 > max_chord) continue;
+          if (l0 < 2.0 || l0 > reach) continue;
           // Cheap cone test on the segment's first end (with slack for the segment length).
           if (d0.dot(A.n) < 0.5 * cos_max * l0 || -d0.dot(B0.n) < 0.5 * cos_max * l0) continue;
           const Sample& B1 = samples[static_cast<std::size_t>(B0.next)];

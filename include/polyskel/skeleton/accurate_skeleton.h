@@ -10,9 +10,9 @@
 /// Steps and options (thesis value in brackets):
 /// | step | source | option (default) |
 /// |---|---|---|
-/// | views: rotation about a PCA axis, 3 degree steps over 180 degrees | §5.2.1 | `step_deg` (3), `sweep_deg` (180) |
+/// | views: rotation about a PCA axis over 180 degrees | §5.2.1 (3 degree steps) | `step_deg` (6), `sweep_deg` (180) |
 /// | one sequence per PCA axis, clouds merged | beyond §5.2.1 | `sequences` (3; 1 = thesis) |
-/// | silhouettes + Phi | §5.2.1 | `resolution` (384), `margin` (0.05), `phi_merge_px` (20) |
+/// | silhouettes + Phi | §5.2.1 | `resolution` (256), `margin` (0.05), `phi_merge_px` (12) |
 /// | SLS + Eq. 4.3/4.4 | §4.2.1 | `symmetry` |
 /// | bundles | §5.2.2, Eq. 5.6 | `rows`, `matching` (delta 2 px, >= 3 observations) |
 /// | least-squares ray intersection | §5.2.3, Eq. 5.7-5.8 | `max_residual_px` (1), `min_span_deg` (30) |
@@ -23,6 +23,9 @@
 /// | stop rule: no new 3D points from new views | §5.2.7 asks for it | `stop_rule` (on), `stop_block` (10 views) |
 ///
 /// Deviations (and why):
+/// - 6 degree steps at 256 pixels by default, not 3 degrees: with three sequences, the tube
+///   benchmark (bench/skeleton/bench_accurate.cpp) is as centred at 6 degrees / 256 px as at
+///   3 degrees / 384 px and 5-10 times cheaper. `step_deg` = 3 gives the thesis sequence.
 /// - Three sequences, one about each PCA axis. A row plane of a rotation about axis e holds
 ///   every 3D point of that row, so axis pieces whose tangent is perpendicular to e project on
 ///   image rows in every view of the sequence and cannot be located by scanline matching
@@ -72,10 +75,10 @@ inline ContourSymmetryOptions accurate_symmetry_defaults() {
 }
 
 struct AccurateSkeletonOptions {
-  int resolution = 384;     ///< silhouette size in pixels (square)
+  int resolution = 256;     ///< silhouette size in pixels (square)
   double margin = 0.05;     ///< image border, fraction of the image
-  double phi_merge_px = 20.0; ///< Eq. 4.3: crossings this close in depth are one sheet
-  double step_deg = 3.0;    ///< §5.2.1: rotation step
+  double phi_merge_px = 12.0; ///< Eq. 4.3: crossings this close in depth are one sheet
+  double step_deg = 6.0;    ///< rotation step (§5.2.1: 3 degrees; see the deviations)
   double sweep_deg = 180.0; ///< §5.2.1: total rotation (at most 60 views)
   int sequences = 3;        ///< rotations about the first `sequences` PCA axes (thesis: 1)
   bool stop_rule = true;    ///< §5.2.7: stop a sequence when new views add no new 3D points
