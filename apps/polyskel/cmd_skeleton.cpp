@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// polyskel skeleton INPUT -o OUT.(skel|cg|obj) [--method naive] [--resolution N] [--grid G] [--json]:
+// polyskel skeleton INPUT -o OUT.(skel|cg|obj) [--method naive|accurate] [--balls OUT.obj] [--resolution N] [--grid G] [--json]:
 // the perception-based curve-skeleton of a mesh or a point cloud (thesis ch. 5).
 
 #include <fmt/format.h>
@@ -8,6 +8,7 @@
 
 #include "command.h"
 #include "polyskel/core/error.h"
+#include "polyskel/io/write_mesh.h"
 #include "polyskel/skeleton/perceptual_skeleton.h"
 #include "polyskel/skeleton/skeleton_io.h"
 
@@ -19,6 +20,8 @@ struct SkeletonCommandOptions {
   std::string input;
   std::string output;
   std::string method = "naive";
+  std::string balls;  ///< --balls OUT.obj: maximal-ball reconstruction (Fig. 5.15)
+  int resolution = 0;  ///< silhouette size actually used (reported)
   bool json = false;
   skeleton::NaiveSkeletonOptions naive;
 };
@@ -32,11 +35,38 @@ nlohmann::json to_json(const SkeletonCommandOptions& o, const skeleton::Skeleton
     total += s;
   }
   const auto& n = r.naive;
+  const auto& a = r.accurate;
+  nlohmann::json method_stats;
+  if (o.method == "accurate")
+    method_stats = {{"views", a.views},
+                    {"views_per_sequence", a.views_per_sequence},
+                    {"symmetry_points", a.symmetry_points},
+                    {"kept_points", a.kept_points},
+                    {"row_samples", a.row_samples},
+                    {"bundles", a.bundles},
+                    {"cloud_points", a.cloud_points},
+                    {"loops_closed", a.loops_closed},
+                    {"pruned_branches", a.pruned_branches},
+                    {"bridges", a.bridges},
+                    {"gaps_closed", a.gaps_closed},
+                    {"unique_points", a.unique_points},
+                    {"occlusion_free_points", a.occlusion_free_points}};
+  else
+    method_stats = {{"parts", n.parts},
+                    {"views", n.views},
+                    {"silhouettes", n.silhouettes},
+                    {"votes", n.votes},
+                    {"voted_voxels", n.voted_voxels},
+                    {"hull_voxels", n.hull_voxels},
+                    {"tree_nodes", n.tree_nodes},
+                    {"pruned_branches", n.pruned_branches},
+                    {"collapsed_branches", n.collapsed_branches},
+                    {"loops_closed", n.loops_closed}};
   return {{"input", o.input},
           {"output", o.output},
           {"method", o.method},
           {"input_elements", n_input},
-          {"resolution", o.naive.resolution},
+          {"resolution", o.resolution},
           {"grid", o.naive.grid},
           {"nodes", g.nodes},
           {"edges", g.edges},
@@ -45,17 +75,7 @@ nlohmann::json to_json(const SkeletonCommandOptions& o, const skeleton::Skeleton
           {"loops", g.loops},
           {"components", g.components},
           {"length", g.length},
-          {"naive",
-           {{"parts", n.parts},
-            {"views", n.views},
-            {"silhouettes", n.silhouettes},
-            {"votes", n.votes},
-            {"voted_voxels", n.voted_voxels},
-            {"hull_voxels", n.hull_voxels},
-            {"tree_nodes", n.tree_nodes},
-            {"pruned_branches", n.pruned_branches},
-            {"collapsed_branches", n.collapsed_branches},
-            {"loops_closed", n.loops_closed}}},
+          {o.method, method_stats},
           {"times", times},
           {"total_seconds", total}};
 }
@@ -85,11 +105,13 @@ void register_skeleton(CLI::App& app, const GlobalOptions& /*global*/) {
       ->required()
       ->check(CLI::ExistingFile);
   command->add_option("-o,--output", o->output, "output skeleton; format by extension: .skel .cg .obj")->required();
-  command->add_option("--method", o->method, "naive (thesis §5.1)")->check(CLI::IsMember({"naive"}))
+  command->add_option("--method", o->method, "naive (thesis §5.1) or accurate (§5.2, meshes only)")
+      ->check(CLI::IsMember({"naive", "accurate"}))
       ->capture_default_str();
-  command->add_option("--resolution", o->naive.resolution, "silhouette size in pixels (§5.1.5)")
-      ->check(CLI::Range(32, 8192))
-      ->capture_default_str();
+  auto* resolution = command->add_option("--resolution", o->naive.resolution,
+                                         "silhouette size in pixels (§5.1.5; accurate method: default 256)")
+                          ->check(CLI::Range(32, 8192))
+                          ->capture_default_str();
   command->add_option("--grid", o->naive.grid, "voxels on the longest side of the voting grid (Eq. 5.4)")
       ->check(CLI::Range(8, 1024))
       ->capture_default_str();
@@ -98,11 +120,14 @@ void register_skeleton(CLI::App& app, const GlobalOptions& /*global*/) {
       ->capture_default_str();
   command->add_flag("!--no-solid", o->naive.carve_solid, "use the visual hull only (thesis), not the mesh's solid");
   command->add_flag("!--no-loops", o->naive.recover_loops, "skip loop recovery (§5.1.4): output a forest");
+  command->add_option("--balls", o->balls, "also write the maximal balls of the nodes as a mesh (Fig. 5.15)");
   command->add_flag("--json", o->json, "machine-readable report on stdout");
-  set_command_body(command, [o] {
+  set_command_body(command, [o, resolution] {
     skeleton::SkeletonOptions options;
     options.method = skeleton::parse_skeleton_method(o->method);
     options.naive = o->naive;
+    if (resolution->count() > 0) options.accurate.resolution = o->naive.resolution;
+    o->resolution = options.method == skeleton::SkeletonMethod::Accurate ? options.accurate.resolution : o->naive.resolution;
     options.validate();
     skeleton::skeleton_format_from_path(o->output);  // reject a bad extension before working
     const TriMesh shape = read_input_mesh(o->input, /*allow_points=*/true);
@@ -110,6 +135,11 @@ void register_skeleton(CLI::App& app, const GlobalOptions& /*global*/) {
     const std::filesystem::path out(o->output);
     if (out.has_parent_path()) ensure_output_folder(out.parent_path());
     skeleton::write_skeleton(out, result.graph);
+    if (!o->balls.empty()) {
+      const std::filesystem::path balls(o->balls);
+      if (balls.has_parent_path()) ensure_output_folder(balls.parent_path());
+      io::write_mesh(balls, skeleton::maximal_balls(result.graph));
+    }
     const std::size_t n_input = static_cast<std::size_t>(shape.n_faces() > 0 ? shape.n_faces() : shape.n_vertices());
     print_report(o->json, to_json(*o, result, n_input), to_text(*o, result));
     return 0;
