@@ -222,6 +222,9 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   command->add_option("--hex-count", a->volume.quantization.target_hex_count, "hex count aimed at when --hex-size is 0")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  command->add_option("--hex-padding", a->volume.hex_meshing.padding,
+                      "boundary padding layer thickness in grid units, [0, 0.5) (0: none)")
+      ->check(CLI::Range(0.0, 0.49))->capture_default_str();
   command->add_flag("!--no-refine", a->options.refine_when_needed, "never refine a mesh too coarse to label");
   command->add_flag("--json", a->as_json, "print the report as JSON on stdout");
   set_command_body(command, [a] { return run_polycube(*a); });

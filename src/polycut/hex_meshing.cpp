@@ -20,6 +20,7 @@ namespace polyskel::polycut {
 void HexMeshingOptions::validate() const {
   if (!(location_tolerance >= 0.0) || !std::isfinite(location_tolerance))
     throw InvalidInputError("HexMeshingOptions.location_tolerance must be >= 0");
+  if (!(padding >= 0.0 && padding < 0.5)) throw InvalidInputError("HexMeshingOptions.padding must be in [0, 0.5)");
 }
 
 namespace {
@@ -185,13 +186,45 @@ HexMeshingResult build_hex_mesh(const TetMesh& input_tets, const Eigen::MatrixX3
   }
   std::sort(quads.begin(), quads.end());
 
+  // Grid positions (doubles); boundary padding adds an inner copy of every boundary vertex.
+  std::vector<Vec3> grid(points.size());
+  for (size_t v = 0; v < points.size(); ++v) grid[v] = points[v].cast<double>();
+  if (options.padding > 0.0) {
+    const auto n_core = static_cast<int>(points.size());
+    std::vector<int> inner(points.size(), -1);
+    std::vector<int> normal_mask(points.size(), 0);  // bit 2a (+axis a) or 2a+1 (-axis a)
+    for (const auto& q : quads) {
+      const Vec3 n = (grid[static_cast<size_t>(q[1])] - grid[static_cast<size_t>(q[0])])
+                         .cross(grid[static_cast<size_t>(q[3])] - grid[static_cast<size_t>(q[0])]);
+      int axis = 0;
+      n.cwiseAbs().maxCoeff(&axis);
+      const int bit = 1 << (2 * axis + (n(axis) > 0.0 ? 0 : 1));
+      for (int c : q) normal_mask[static_cast<size_t>(c)] |= bit;
+    }
+    for (int v = 0; v < n_core; ++v) {
+      if (!on_boundary[static_cast<size_t>(v)]) continue;
+      Vec3 offset = Vec3::Zero();
+      for (int b = 0; b < 6; ++b)
+        if (normal_mask[static_cast<size_t>(v)] & (1 << b)) offset(b / 2) += (b % 2 == 0 ? -1.0 : 1.0);
+      inner[static_cast<size_t>(v)] = static_cast<int>(grid.size());
+      grid.push_back(grid[static_cast<size_t>(v)] + options.padding * offset);
+      on_boundary.push_back(0);
+    }
+    for (auto& hex : hexes)
+      for (int& c : hex)
+        if (inner[static_cast<size_t>(c)] >= 0) c = inner[static_cast<size_t>(c)];
+    for (const auto& q : quads)  // bottom = inner copy, top = the outer quad (outward = up)
+      hexes.push_back({inner[static_cast<size_t>(q[0])], inner[static_cast<size_t>(q[1])], inner[static_cast<size_t>(q[2])],
+                       inner[static_cast<size_t>(q[3])], q[0], q[1], q[2], q[3]});
+  }
+
   // Map every grid vertex back through the tet map.
-  const auto n_points = static_cast<int>(points.size());
+  const auto n_points = static_cast<int>(grid.size());
   result.grid_V.resize(n_points, 3);
   result.hexes.V.resize(n_points, 3);
-  std::vector<char> unlocated(points.size(), 0);
+  std::vector<char> unlocated(grid.size(), 0);
   tbb::parallel_for(0, n_points, [&](int v) {
-    const Vec3 p = points[static_cast<size_t>(v)].cast<double>();
+    const Vec3 p = grid[static_cast<size_t>(v)];
     result.grid_V.row(v) = p.transpose();
     auto [t, bary] = bins.locate(p);
     if (t < 0) {

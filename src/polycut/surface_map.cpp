@@ -80,6 +80,8 @@ std::pair<int, int> map_boundaries_by_arc_length(const TriMesh& surface, const g
 
 /// Mean-value (Floater) embedding of every chart interior, boundaries fixed. Weights use the
 /// geometry `W` of each face (positioned surface or input, per chart).
+/// Weights per chart: 0 mean-value on the positioned surface, 1 mean-value on the input, 2 uniform
+/// (Tutte's barycentric embedding).
 void embed_chart_interiors(const TriMesh& surface, const PolycubeCharts& charts, const std::vector<char>& use_input,
                            const Eigen::MatrixX3d& positioned, Eigen::MatrixX3d& P) {
   const int n_vertices = surface.n_vertices();
@@ -91,7 +93,8 @@ void embed_chart_interiors(const TriMesh& surface, const PolycubeCharts& charts,
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::MatrixX3d rhs = Eigen::MatrixX3d::Zero(n_unknown, 3);
   for (int f = 0; f < surface.n_faces(); ++f) {
-    const bool input = use_input[static_cast<size_t>(charts.chart_of_face(f))] != 0;
+    const int mode = use_input[static_cast<size_t>(charts.chart_of_face(f))];
+    const bool input = mode == 1;
     for (int k = 0; k < 3; ++k) {
       const int i = surface.F(f, k), j = surface.F(f, (k + 1) % 3), l = surface.F(f, (k + 2) % 3);
       const int ui = unknown[static_cast<size_t>(i)];
@@ -102,7 +105,7 @@ void embed_chart_interiors(const TriMesh& surface, const PolycubeCharts& charts,
       const double angle = std::atan2((xj - xi).cross(xl - xi).norm(), (xj - xi).dot(xl - xi));
       const double t = std::tan(0.5 * angle);
       for (const auto& [other, x] : {std::pair<int, Vec3>{j, xj}, std::pair<int, Vec3>{l, xl}}) {
-        const double w = t / std::max((x - xi).norm(), 1e-300);
+        const double w = mode == 2 ? 0.5 : t / std::max((x - xi).norm(), 1e-300);  // 0.5: each edge is seen twice
         triplets.emplace_back(ui, ui, w);
         const int uo = unknown[static_cast<size_t>(other)];
         if (uo >= 0) triplets.emplace_back(ui, uo, -w);
@@ -144,7 +147,35 @@ SurfaceMapResult map_to_polycube(const TriMesh& surface, const TetMeshingResult&
     if (!faces_its_label(P, surface.F, labeling, f)) use_input[static_cast<size_t>(charts.chart_of_face(f))] = 1;
   std::tie(result.n_polycube_edges, result.n_degenerate_polycube_edges) =
       map_boundaries_by_arc_length(surface, adjacency, charts, P);
-  embed_chart_interiors(surface, charts, use_input, positioned.V, P);
+  {
+    // Per chart, the first embedding without flipped triangles among: mean-value weights as chosen
+    // above, mean-value weights of the input, uniform weights; else the one with the fewest flips.
+    const Eigen::MatrixX3d boundary_fixed = P;
+    std::vector<Eigen::MatrixX3d> candidates;
+    std::vector<std::vector<int>> flips;
+    for (int mode = 0; mode < 3; ++mode) {
+      std::vector<char> modes = use_input;
+      if (mode > 0) std::fill(modes.begin(), modes.end(), static_cast<char>(mode));
+      Eigen::MatrixX3d candidate = boundary_fixed;
+      embed_chart_interiors(surface, charts, modes, positioned.V, candidate);
+      std::vector<int> chart_flips(static_cast<size_t>(charts.n_charts()), 0);
+      for (int f = 0; f < surface.n_faces(); ++f)
+        if (!faces_its_label(candidate, surface.F, labeling, f)) ++chart_flips[static_cast<size_t>(charts.chart_of_face(f))];
+      candidates.push_back(std::move(candidate));
+      flips.push_back(std::move(chart_flips));
+      if (std::all_of(flips.back().begin(), flips.back().end(), [](int n) { return n == 0; }) && mode == 0) break;
+    }
+    std::vector<int> best(static_cast<size_t>(charts.n_charts()), 0);
+    for (int c = 0; c < charts.n_charts(); ++c)
+      for (size_t m = 1; m < candidates.size(); ++m)
+        if (flips[m][static_cast<size_t>(c)] < flips[static_cast<size_t>(best[static_cast<size_t>(c)])][static_cast<size_t>(c)])
+          best[static_cast<size_t>(c)] = static_cast<int>(m);
+    // A vertex takes the candidate of its chart (chart-interior vertices belong to one chart).
+    for (int f = 0; f < surface.n_faces(); ++f) {
+      const auto& chosen = candidates[static_cast<size_t>(best[static_cast<size_t>(charts.chart_of_face(f))])];
+      for (int k = 0; k < 3; ++k) P.row(surface.F(f, k)) = chosen.row(surface.F(f, k));
+    }
+  }
   for (int f = 0; f < surface.n_faces(); ++f) result.n_flipped_faces += faces_its_label(P, surface.F, labeling, f) ? 0 : 1;
   for (int v = 0; v < surface.n_vertices(); ++v)
     for (int axis = 0; axis < 3; ++axis) {

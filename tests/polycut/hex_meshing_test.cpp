@@ -76,6 +76,17 @@ TEST(HexMesh, explicit_hex_size_on_a_unit_box_gives_its_volume_in_cells) {
   EXPECT_GT(result.hex_quality.min, 0.9);  // an axis-aligned grid in a box
 }
 
+TEST(HexMesh, padding_adds_one_positive_hex_per_boundary_quad) {
+  const test::VolumeTestShape shape = test::volume_test_shapes()[1];
+  const Labeling labeling = test::closest_axis_labeling(shape.mesh);
+  PolycubeVolumeOptions options = small_hex_options();
+  options.hex_meshing.padding = 0.25;
+  const PolycubeVolumeResult result = run_polycube_volume(shape.mesh, labeling, options);
+  EXPECT_EQ(result.hex.hexes.H.rows(), result.quantized.n_hexes + result.hex.boundary_quads.rows());
+  EXPECT_EQ(result.hex_quality.n_inverted, 0);
+  EXPECT_LE(result.hausdorff.boundary_vertices_to_surface, 1e-9 * result.input_diagonal);
+}
+
 TEST(HexMesh, medit_and_vtk_round_trip) {
   const test::VolumeTestShape shape = test::volume_test_shapes()[1];
   const PolycubeVolumeResult result =

@@ -13,8 +13,10 @@
 ///  - J. Gregson, A. Sheffer, E. Zhang, "All-hex mesh generation via volumetric PolyCube
 ///    deformation", CGF 30(5), 2011 (the grid-and-map-back construction).
 ///
-/// Deviation: the thesis remeshes the PolyCube and slides the result on the input to lower the
+/// Deviations: the thesis remeshes the PolyCube and slides the result on the input to lower the
 /// distortion before meshing; here the map is used as computed (no sliding, no hex smoothing).
+/// An optional boundary padding layer (HexMeshingOptions::padding, off by default; common
+/// practice since Gregson et al. 2011) adds one hex per boundary quad.
 
 #include "polyskel/polycut/polycube_quantization.h"
 
@@ -25,6 +27,14 @@ using QuadMatrix = Eigen::Matrix<int, Eigen::Dynamic, 4>;
 struct HexMeshingOptions {
   /// Barycentric tolerance of the point location (grid units are O(1), tets much larger than it).
   double location_tolerance = 1e-9;
+  /// Boundary padding: every boundary grid vertex gets an inner copy moved by `padding` grid units
+  /// against each distinct normal of its boundary quads, the hexes touching the boundary use the
+  /// copies, and one hex per boundary quad joins copy and original (a layer of boundary hexes, so
+  /// no hex has two faces on the surface across a PolyCube edge). 0 = no padding. Not in the
+  /// thesis; < 0.5 so a one-cell-thick part keeps a positive thickness. Off by default: measured
+  /// on spot (14K hexes) it lowers the 1st percentile SJ but the thin layer inverts where the map
+  /// is distorted (inverted hexes 7 -> 25 at 0.25, 33 at 0.45).
+  double padding = 0.0;
   /// @throws InvalidInputError naming the field.
   void validate() const;
 };
