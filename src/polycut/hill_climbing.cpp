@@ -24,6 +24,13 @@ int count_turning_points(const TriMesh& mesh, const ChartAnalysis& analysis,
 
 namespace {
 
+double mean_edge_length(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency) {
+  double total = 0.0;
+  for (int e = 0; e < adjacency.n_edges(); ++e)
+    total += (mesh.vertex(adjacency.edges(e, 0)) - mesh.vertex(adjacency.edges(e, 1))).norm();
+  return adjacency.n_edges() > 0 ? total / adjacency.n_edges() : 0.0;
+}
+
 /// Branch b biases the labels of axis kBranchAxis[b] by kBranchSign[b] * delta:
 /// +1 is "less" (the axis becomes costlier), -1 is "more".
 constexpr std::array<int, 6> kBranchAxis = {0, 0, 1, 1, 2, 2};
@@ -53,6 +60,8 @@ class HillClimber {
         options_(options),
         radius_(options.bias_radius_rel * geometry::bounding_box(mesh.V).diagonal()),
         locator_(mesh, radius_),
+        face_areas_(geometry::face_areas(mesh)),
+        mean_edge_length_(mean_edge_length(mesh, adjacency)),
         allowed_(static_cast<size_t>(mesh.n_faces()), kAllLabels),
         frozen_(static_cast<size_t>(mesh.n_faces()), 0) {}
 
@@ -170,6 +179,7 @@ class HillClimber {
     const auto& a = branch.analysis;
     const int label = a.chart_label[static_cast<size_t>(c)];
     if (a.chart_neighbours[static_cast<size_t>(c)].size() < 4) return false;
+    if (is_sliver(a, c)) return false;
     for (int b : a.chart_boundaries[static_cast<size_t>(c)]) {
       const auto& boundary = a.boundaries[static_cast<size_t>(b)];
       if (boundary.loop || boundary.axis < 0) return false;
@@ -183,6 +193,22 @@ class HillClimber {
         for (int d : a.vertex_charts.row(mesh_.F(f, k)))
           if (are_opposite(label, a.chart_label[static_cast<size_t>(d)])) return false;
     return true;
+  }
+
+  /// Beyond the thesis: is chart c a sliver, narrower (twice its area over its perimeter:
+  /// the radius of a disc, the width of a strip) than options_.min_frozen_width_edges mean
+  /// edge lengths? Biasing makes such strips along boundaries; their boundaries are too
+  /// short for any turning point to show, so they look good, and frozen they pin the
+  /// search (measured on the armadillo: 248 frozen charts, mostly strips, never valid).
+  bool is_sliver(const ChartAnalysis& a, int c) const {
+    double area = 0.0, perimeter = 0.0;
+    for (int f : a.chart_faces[static_cast<size_t>(c)]) area += face_areas_(f);
+    for (int b : a.chart_boundaries[static_cast<size_t>(c)]) {
+      const auto& chain = a.boundaries[static_cast<size_t>(b)].vertices;
+      for (size_t i = 0; i + 1 < chain.size(); ++i)
+        perimeter += (mesh_.vertex(chain[i + 1]) - mesh_.vertex(chain[i])).norm();
+    }
+    return perimeter > 0.0 && 2.0 * area / perimeter < options_.min_frozen_width_edges * mean_edge_length_;
   }
 
   /// Freezes chart c of `branch` unless it conflicts with what is frozen already.
@@ -233,6 +259,20 @@ class HillClimber {
       const auto& faces = branch.analysis.chart_faces[static_cast<size_t>(chart)];
       if (frozen_[static_cast<size_t>(faces.front())]) continue;
       const auto bit = static_cast<std::uint8_t>(1u << branch.analysis.chart_label[static_cast<size_t>(chart)]);
+      for (int f : faces) {
+        if ((masks[static_cast<size_t>(f)] & ~bit) == 0) continue;
+        masks[static_cast<size_t>(f)] &= static_cast<std::uint8_t>(~bit);
+        seeds.push_back(f);
+      }
+      ++dissolved;
+    }
+    // Slivers (see is_sliver) go as well: they carry no structure, only constraints.
+    for (int c = 0; c < branch.analysis.n_charts(); ++c) {
+      const auto& faces = branch.analysis.chart_faces[static_cast<size_t>(c)];
+      if (done[static_cast<size_t>(c)] || frozen_[static_cast<size_t>(faces.front())] || !is_sliver(branch.analysis, c))
+        continue;
+      done[static_cast<size_t>(c)] = 1;
+      const auto bit = static_cast<std::uint8_t>(1u << branch.analysis.chart_label[static_cast<size_t>(c)]);
       for (int f : faces) {
         if ((masks[static_cast<size_t>(f)] & ~bit) == 0) continue;
         masks[static_cast<size_t>(f)] &= static_cast<std::uint8_t>(~bit);
@@ -297,12 +337,36 @@ class HillClimber {
     evaluate(branch);
   }
 
-  /// Fast strategy: freeze every new good chart of every branch (in branch order) everywhere.
+  /// Area of the charts of `branch` that are good and not frozen yet (the freezing gain).
+  double new_good_area(const Branch& branch) const {
+    double area = 0.0;
+    for (int c = 0; c < branch.analysis.n_charts(); ++c) {
+      const auto& faces = branch.analysis.chart_faces[static_cast<size_t>(c)];
+      if (frozen_[static_cast<size_t>(faces.front())] || !chart_is_good(branch, c)) continue;
+      for (int f : faces) area += face_areas_(f);
+    }
+    return area;
+  }
+
+  /// Fast strategy: freeze the new good charts everywhere. Beyond the thesis: they are taken
+  /// from one branch per iteration, the one whose new good charts cover the most area (ties:
+  /// the lower branch). Good charts of different branches disagree about their surroundings;
+  /// freezing several at once stitches the branches into a patchwork whose seams become
+  /// slivers that are trivially "good", get frozen in turn, and shatter the labelling
+  /// (measured: 43 -> 267 frozen charts in 13 iterations on the armadillo).
   int freeze_good_charts(std::vector<Branch>& branches) {
     int n_frozen = 0;
     Labeling source = branches[0].labels;
     std::vector<int> new_faces;
-    for (const auto& branch : branches)
+    int donor = -1;
+    double donor_area = 0.0;
+    for (int b = 0; b < kNumBranches; ++b) {
+      const double area = new_good_area(branches[static_cast<size_t>(b)]);
+      if (area > donor_area) donor_area = area, donor = b;
+    }
+    if (donor < 0) return 0;
+    {
+      const Branch& branch = branches[static_cast<size_t>(donor)];
       for (int c = 0; c < branch.analysis.n_charts(); ++c) {
         const auto& faces = branch.analysis.chart_faces[static_cast<size_t>(c)];
         if (frozen_[static_cast<size_t>(faces.front())] || !chart_is_good(branch, c)) continue;
@@ -315,6 +379,7 @@ class HillClimber {
             new_faces.push_back(f);
           }
       }
+    }
     if (n_frozen == 0) return 0;
     std::sort(new_faces.begin(), new_faces.end());
     new_faces.erase(std::unique(new_faces.begin(), new_faces.end()), new_faces.end());
@@ -372,6 +437,8 @@ class HillClimber {
   const HillClimbingOptions& options_;
   double radius_;
   FaceLocator locator_;
+  Eigen::VectorXd face_areas_;
+  double mean_edge_length_;
   std::vector<std::uint8_t> allowed_;
   std::vector<std::uint8_t> frozen_;
   int previous_charts_ = 0;

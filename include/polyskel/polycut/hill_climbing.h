@@ -44,6 +44,9 @@ struct HillClimbingOptions {
   /// the range of the fidelity term itself, so that a turning point that resists does not
   /// end up drowning the compactness term (which would shatter the region into slivers).
   double max_bias = 1.0;
+  /// Beyond the thesis: charts narrower than this many mean edge lengths (2 area / perimeter)
+  /// are never frozen; see HillClimber::is_sliver. 0 freezes every good chart, as the thesis.
+  double min_frozen_width_edges = 2.0;
   TurningPointOptions turning_points;  ///< monotonicity detector
 };
 
