@@ -20,6 +20,7 @@ include(polyskel_dependencies)
 include(polyskel_add_module)
 
 add_subdirectory(src)
+add_subdirectory(viewer)
 add_subdirectory(apps/polyskel)
 if(POLYSKEL_BUILD_TESTS)
   enable_testing()

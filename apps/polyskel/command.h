@@ -34,6 +34,7 @@ void register_polycube(CLI::App& app, const GlobalOptions& global);
 void register_skeleton(CLI::App& app, const GlobalOptions& global);
 void register_register(CLI::App& app, const GlobalOptions& global);
 void register_render(CLI::App& app, const GlobalOptions& global);
+void register_view(CLI::App& app, const GlobalOptions& global);
 
 /// Attaches `body` as the callback of `command`; main runs it after parsing.
 void set_command_body(CLI::App* command, CommandBody body);

@@ -49,6 +49,7 @@ int main(int argc, char** argv) {
   cli::register_skeleton(app, global);
   cli::register_register(app, global);
   cli::register_render(app, global);
+  cli::register_view(app, global);
 
   try {
     app.parse(argc, argv);

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <tiny_gltf.h>
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <sstream>
@@ -57,10 +58,17 @@ int add_positions(tinygltf::Model& model, const std::vector<float>& xyz) {
   return acc;
 }
 
+// glTF colours are linear; ours are sRGB (what the pictures show).
+double srgb_to_linear(std::uint8_t c) {
+  const double v = c / 255.0;
+  return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+}
+
 int add_material(tinygltf::Model& model, const std::string& name, Rgb8 color, double opacity) {
   tinygltf::Material m;
   m.name = name;
-  m.pbrMetallicRoughness.baseColorFactor = {color[0] / 255.0, color[1] / 255.0, color[2] / 255.0, opacity};
+  m.pbrMetallicRoughness.baseColorFactor = {srgb_to_linear(color[0]), srgb_to_linear(color[1]),
+                                            srgb_to_linear(color[2]), opacity};
   m.pbrMetallicRoughness.metallicFactor = 0.0;
   m.pbrMetallicRoughness.roughnessFactor = 0.8;
   m.doubleSided = true;
@@ -73,6 +81,10 @@ void add_node(tinygltf::Model& model, const std::string& name, const tinygltf::M
   model.meshes.push_back(mesh);
   tinygltf::Node node;
   node.name = name;
+  // Loaders may rewrite node names (three.js drops ':' '/' '.'): keep the layer name in extras.
+  tinygltf::Value::Object extras;
+  extras["layer"] = tinygltf::Value(name);
+  node.extras = tinygltf::Value(extras);
   node.mesh = static_cast<int>(model.meshes.size()) - 1;
   model.nodes.push_back(node);
   model.scenes[0].nodes.push_back(static_cast<int>(model.nodes.size()) - 1);
@@ -86,8 +98,8 @@ void add_mesh_layer(tinygltf::Model& model, const MeshLayer& layer, std::size_t 
                                         layer.face_colors.size()));
   if (n_faces == 0) return;
   std::vector<float> position(9 * n_faces), normal(9 * n_faces);
-  std::vector<std::uint8_t> color;
-  if (!layer.face_colors.empty()) color.resize(12 * n_faces);
+  std::vector<float> color;  // linear RGB
+  if (!layer.face_colors.empty()) color.resize(9 * n_faces);
   for (std::size_t f = 0; f < n_faces; ++f) {
     const auto fi = static_cast<Eigen::Index>(f);
     const Vec3 a = m.vertex(m.F(fi, 0)), b = m.vertex(m.F(fi, 1)), c = m.vertex(m.F(fi, 2));
@@ -100,10 +112,9 @@ void add_mesh_layer(tinygltf::Model& model, const MeshLayer& layer, std::size_t 
         normal[9 * f + 3 * j + d] = static_cast<float>(n(static_cast<Eigen::Index>(d)));
       }
     if (!color.empty())
-      for (std::size_t j = 0; j < 3; ++j) {
-        std::memcpy(&color[12 * f + 4 * j], layer.face_colors[f].data(), 3);
-        color[12 * f + 4 * j + 3] = 255;  // VEC4 keeps every vertex 4-byte aligned
-      }
+      for (std::size_t j = 0; j < 3; ++j)
+        for (std::size_t d = 0; d < 3; ++d)
+          color[9 * f + 3 * j + d] = static_cast<float>(srgb_to_linear(layer.face_colors[f][d]));
   }
   tinygltf::Primitive prim;
   prim.mode = TINYGLTF_MODE_TRIANGLES;
@@ -113,8 +124,8 @@ void add_mesh_layer(tinygltf::Model& model, const MeshLayer& layer, std::size_t 
                    TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 3 * n_faces);
   if (!color.empty())
     prim.attributes["COLOR_0"] =
-        add_accessor(model, add_view(model, color.data(), color.size(), TINYGLTF_TARGET_ARRAY_BUFFER),
-                     TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_TYPE_VEC4, 3 * n_faces, /*normalized=*/true);
+        add_accessor(model, add_view(model, color.data(), color.size() * sizeof(float), TINYGLTF_TARGET_ARRAY_BUFFER),
+                     TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, 3 * n_faces);
   const std::string name = layer.name.empty() ? fmt::format("mesh {}", k) : layer.name;
   prim.material = add_material(model, name, layer.face_colors.empty() ? layer.color : Rgb8{255, 255, 255}, layer.opacity);
   tinygltf::Mesh mesh;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "polyskel/core/error.h"
@@ -68,14 +69,20 @@ TEST(GltfExport, round_trip_through_tinygltf) {
   ASSERT_EQ(pos.minValues.size(), 3u);
   EXPECT_NEAR(pos.minValues[0], 0.0, 1e-6);
   EXPECT_NEAR(pos.maxValues[2], 1.0, 1e-6);
-  // Per-face colours survive: the 6th face's three vertices carry its colour.
+  // Per-face colours survive (as linear RGB): the 6th face's third vertex carries its colour.
   const auto& col = m.accessors[static_cast<std::size_t>(prim.attributes.at("COLOR_0"))];
-  EXPECT_TRUE(col.normalized);
+  EXPECT_EQ(col.componentType, TINYGLTF_COMPONENT_TYPE_FLOAT);
   const auto& view = m.bufferViews[static_cast<std::size_t>(col.bufferView)];
-  const unsigned char* c = m.buffers[0].data.data() + view.byteOffset + col.byteOffset + 4 * (3 * 5 + 2);
-  EXPECT_EQ(c[0], 5);
-  EXPECT_EQ(c[1], 100);
-  EXPECT_EQ(c[2], 200);
+  float c[3];
+  std::memcpy(c, m.buffers[0].data.data() + view.byteOffset + col.byteOffset + sizeof(float) * 3 * (3 * 5 + 2),
+              sizeof c);
+  const auto to_srgb = [](float v) {
+    return 255.0 * (v <= 0.0031308f ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055);
+  };
+  EXPECT_NEAR(to_srgb(c[0]), 5.0, 0.01);
+  EXPECT_NEAR(to_srgb(c[1]), 100.0, 0.01);
+  EXPECT_NEAR(to_srgb(c[2]), 200.0, 0.01);
+  EXPECT_EQ(labels->extras.Get("layer").Get<std::string>(), "labels");
 
   const tinygltf::Node* ghost = find_node(m, "mesh");
   ASSERT_NE(ghost, nullptr);

@@ -6,9 +6,10 @@
 ///
 /// Layout: one scene; one node per layer, named after the layer ("mesh", "labels",
 /// "polycube", "hex mesh", "pose 1", "skeleton", ...). A mesh layer is one TRIANGLES primitive
-/// with unshared vertices (flat shading: POSITION, NORMAL, and COLOR_0 as normalised unsigned
-/// bytes when the layer has per-face colours), material double-sided, alphaMode BLEND when
-/// translucent. A skeleton layer has a LINES primitive (its edges, indexed) and a POINTS
+/// with unshared vertices (flat shading: POSITION, NORMAL, and COLOR_0 as linear float RGB when
+/// the layer has per-face colours; glTF colours are linear, ours sRGB, so they are converted),
+/// material double-sided, alphaMode BLEND when translucent. Each node's extras hold
+/// {"layer": name}, since some loaders rewrite node names. A skeleton layer has a LINES primitive (its edges, indexed) and a POINTS
 /// primitive (its nodes) whose custom attribute `_RADIUS` holds the maximal-ball radii.
 
 #include <cstdint>
