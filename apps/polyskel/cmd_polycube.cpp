@@ -222,6 +222,9 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   command->add_option("--hex-count", a->volume.quantization.target_hex_count, "hex count aimed at when --hex-size is 0")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  command->add_option("--tet-volume", a->volume.tet_meshing.max_volume_rel,
+                      "TetGen volume bound, x the regular tet of the mean surface edge")
+      ->check(CLI::PositiveNumber)->capture_default_str();
   command->add_option("--hex-padding", a->volume.hex_meshing.padding,
                       "boundary padding layer thickness in grid units, [0, 0.5) (0: none)")
       ->check(CLI::Range(0.0, 0.49))->capture_default_str();

@@ -22,8 +22,11 @@ struct TetMeshingOptions {
   /// TetGen -q: bound on the circumradius / shortest-edge ratio of the tets (TetGen's default 2.0).
   double max_radius_edge_ratio = 1.5;
   /// TetGen -a: volume bound, as a multiple of the volume of the regular tet whose edge is the
-  /// surface's mean edge length (1 = tets about as large as the surface triangles).
-  double max_volume_rel = 1.0;
+  /// surface's mean edge length (1 = tets about as large as the surface triangles). 8 (interior
+  /// edges about twice the surface's): measured on spot, 93K -> 22K tets, whole pipeline 10.7 ->
+  /// 3.0 s CPU, hex SJ min/mean -0.22/0.84 -> -0.19/0.81; on the 22K bunny 1.0 gives 685K tets and
+  /// a CHOLMOD factor of several GB.
+  double max_volume_rel = 8.0;
   /// false: only -p -Y (no Steiner points in the interior: fewest tets, poorest shapes).
   bool quality = true;
   /// Split every interior edge joining two surface vertices at its midpoint (repeatedly), so that
