@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "command.h"
+#include "picture_inputs.h"
 #include "polyskel/core/atomic_file.h"
 #include "polyskel/core/error.h"
 #include "polyskel/core/timer.h"
@@ -30,8 +31,22 @@ struct RegisterArgs {
   std::string roi_output;
   bool sequence = false;
   bool as_json = false;
+  bool png = false;  // --png / --glb: picture of each aligned pose over its target, next to -o
+  bool glb = false;
   PoseRegistrationOptions options;
 };
+
+// SOURCE moved onto TARGET, drawn over TARGET (issue 7): grey where they coincide.
+void write_pose_pictures(const RegisterArgs& args, const fs::path& stem, const TriMesh& aligned, const std::string& name,
+                         const TriMesh& target, const std::string& target_name) {
+  if (!args.png && !args.glb) return;
+  render::PictureContent content;
+  content.title = fmt::format("{} aligned onto {}", fs::path(name).filename().string(),
+                              fs::path(target_name).filename().string());
+  content.surfaces.push_back({"aligned " + fs::path(name).filename().string(), aligned, std::nullopt, false});
+  content.surfaces.push_back({"target " + fs::path(target_name).filename().string(), target, std::nullopt, false});
+  write_result_files(stem, content, args.png, args.glb);
+}
 
 nlohmann::json matrix_json(const Eigen::Matrix4d& T) {
   nlohmann::json rows = nlohmann::json::array();
@@ -97,6 +112,7 @@ int run_pair(const RegisterArgs& args) {
   if (args.files.size() != 2)
     throw InvalidInputError(fmt::format("register needs SOURCE and TARGET (got {} file(s)); use --sequence for more",
                                         args.files.size()));
+  if ((args.png || args.glb) && args.output.empty()) throw InvalidInputError("--png and --glb write next to -o ALIGNED: give -o");
   const TriMesh source = read_input_mesh(args.files[0]);
   const TriMesh target = read_input_mesh(args.files[1]);
   registration::check_same_connectivity(source, target, args.files[0], args.files[1]);
@@ -108,6 +124,7 @@ int run_pair(const RegisterArgs& args) {
     TriMesh aligned = source;
     aligned.V = registration::apply_rigid_motion(result.motion, source.V);
     io::write_mesh(args.output, aligned);
+    write_pose_pictures(args, fs::path(args.output).replace_extension(), aligned, args.files[0], target, args.files[1]);
   }
   if (!args.roi_output.empty()) {
     ensure_output_folder(fs::path(args.roi_output).parent_path());
@@ -124,6 +141,7 @@ int run_sequence(const RegisterArgs& args) {
   if (args.files.size() < 2) throw InvalidInputError("--sequence needs REF and at least one POSE");
   if (!args.roi_output.empty()) throw InvalidInputError("--roi-out is for one pair; not with --sequence");
   Timer timer;
+  if ((args.png || args.glb) && args.output.empty()) throw InvalidInputError("--png and --glb write into -o FOLDER: give -o");
   const TriMesh reference = read_input_mesh(args.files[0]);
   std::vector<TriMesh> poses;
   for (size_t i = 1; i < args.files.size(); ++i) {
@@ -142,7 +160,9 @@ int run_sequence(const RegisterArgs& args) {
     for (size_t i = 0; i < poses.size(); ++i) {
       TriMesh aligned = poses[i];
       aligned.V = registration::apply_rigid_motion(results[i].motion, poses[i].V);
-      io::write_mesh(fs::path(args.output) / fs::path(args.files[i + 1]).filename(), aligned);
+      const fs::path out = fs::path(args.output) / fs::path(args.files[i + 1]).filename();
+      io::write_mesh(out, aligned);
+      write_pose_pictures(args, fs::path(out).replace_extension(), aligned, args.files[i + 1], reference, args.files[0]);
     }
   }
   nlohmann::json json{{"reference", args.files[0]}, {"poses", nlohmann::json::array()},
@@ -179,6 +199,8 @@ void register_register(CLI::App& app, const GlobalOptions& /*global*/) {
                       "write SOURCE moved onto TARGET (.obj .off .ply .stl); with --sequence: a folder");
   command->add_option("--roi-out", args->roi_output, "write the ROI vertex indices (0-based, one a line)");
   command->add_flag("--json", args->as_json, "machine-readable report on stdout");
+  command->add_flag("--png", args->png, "also write a picture of each aligned pose over its target (next to -o)");
+  command->add_flag("--glb", args->glb, "also write the aligned pose and its target as glTF binary (next to -o)");
   auto& o = args->options;
   const std::map<std::string, registration::RoiChoice> choices{{"largest", registration::RoiChoice::LargestArea},
                                                                 {"consensus", registration::RoiChoice::Consensus}};
