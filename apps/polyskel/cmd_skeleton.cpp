@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "command.h"
+#include "picture_inputs.h"
 #include "polyskel/core/error.h"
 #include "polyskel/io/write_mesh.h"
 #include "polyskel/skeleton/perceptual_skeleton.h"
@@ -23,6 +24,8 @@ struct SkeletonCommandOptions {
   std::string balls;  ///< --balls OUT.obj: maximal-ball reconstruction (Fig. 5.15)
   int resolution = 0;  ///< silhouette size actually used (reported)
   bool json = false;
+  bool png = false;  // --png / --glb: picture next to OUT (issue 7)
+  bool glb = false;
   skeleton::NaiveSkeletonOptions naive;
 };
 
@@ -122,6 +125,8 @@ void register_skeleton(CLI::App& app, const GlobalOptions& /*global*/) {
   command->add_flag("!--no-loops", o->naive.recover_loops, "skip loop recovery (§5.1.4): output a forest");
   command->add_option("--balls", o->balls, "also write the maximal balls of the nodes as a mesh (Fig. 5.15)");
   command->add_flag("--json", o->json, "machine-readable report on stdout");
+  command->add_flag("--png", o->png, "also write OUT's picture (.png): the skeleton over the translucent mesh");
+  command->add_flag("--glb", o->glb, "also write OUT's scene as glTF binary (.glb)");
   set_command_body(command, [o, resolution] {
     skeleton::SkeletonOptions options;
     options.method = skeleton::parse_skeleton_method(o->method);
@@ -135,6 +140,13 @@ void register_skeleton(CLI::App& app, const GlobalOptions& /*global*/) {
     const std::filesystem::path out(o->output);
     if (out.has_parent_path()) ensure_output_folder(out.parent_path());
     skeleton::write_skeleton(out, result.graph);
+    if (o->png || o->glb) {  // the skeleton over its translucent mesh, next to OUT (issue 7)
+      render::PictureContent content;
+      content.title = std::filesystem::path(o->input).filename().string() + " skeleton";
+      if (shape.n_faces() > 0) content.surfaces.push_back({std::filesystem::path(o->input).filename().string(), shape, std::nullopt, false});
+      content.skeleton = skeleton_layer(result.graph);
+      write_result_files(std::filesystem::path(out).replace_extension(), content, o->png, o->glb);
+    }
     if (!o->balls.empty()) {
       const std::filesystem::path balls(o->balls);
       if (balls.has_parent_path()) ensure_output_folder(balls.parent_path());
