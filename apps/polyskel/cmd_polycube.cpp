@@ -7,6 +7,7 @@
 #include <map>
 
 #include "command.h"
+#include "picture_inputs.h"
 #include "polyskel/core/atomic_file.h"
 #include "polyskel/core/error.h"
 #include "polyskel/core/log.h"
@@ -31,6 +32,8 @@ struct PolycubeArguments {
   std::string labeling_file;
   std::string strategy = "auto";
   bool as_json = false;
+  bool png = false;  // --png / --glb: pictures next to the outputs (issue 7)
+  bool glb = false;
   polycut::PolycubeLabelingOptions options;
   polycut::PolycubeVolumeOptions volume;
 };
@@ -160,6 +163,26 @@ int run_polycube(PolycubeArguments& a) {
       io::write_vtk(dir / "hex.vtk", volume->hex.hexes, {{"scaled_jacobian", volume->hex_scaled_jacobian}});
     }
   }
+  if (a.png || a.glb) {
+    const std::string name = fs::path(a.input).filename().string();
+    render::PictureContent labels;
+    labels.title = name + " labelling";
+    labels.surfaces.push_back({"labeling", result.surface, result.labels, false});
+    write_result_files(dir / "labeling", labels, a.png, a.glb);
+    if (volume) {
+      render::PictureContent cube;
+      cube.title = name + " polycube";
+      cube.surfaces.push_back({"polycube", volume->polycube, std::nullopt, true});
+      write_result_files(dir / "polycube", cube, a.png, a.glb);
+    }
+    if (volume && volume->has_hex) {
+      render::PictureContent hex;
+      hex.title = name + " hex mesh";
+      hex.volume = render::PictureContent::Volume{"hex.mesh", render::hex_boundary(volume->hex.hexes),
+                                                  volume->hex_scaled_jacobian};
+      write_result_files(dir / "hex", hex, a.png, a.glb);
+    }
+  }
   write_text_atomically(dir / "report.json", report.dump(2) + "\n");
 
   const auto& f = result.final;
@@ -230,6 +253,8 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
       ->check(CLI::Range(0.0, 0.49))->capture_default_str();
   command->add_flag("!--no-refine", a->options.refine_when_needed, "never refine a mesh too coarse to label");
   command->add_flag("--json", a->as_json, "print the report as JSON on stdout");
+  command->add_flag("--png", a->png, "also write labeling.png (and polycube.png, hex.png) into the output folder");
+  command->add_flag("--glb", a->glb, "also write labeling.glb (and polycube.glb, hex.glb) into the output folder");
   set_command_body(command, [a] { return run_polycube(*a); });
 }
 

@@ -4,6 +4,7 @@ file(MAKE_DIRECTORY ${RV_DIR})
 set(spot ${PROJECT_SOURCE_DIR}/data/spot.obj)
 # A 2 x 1 x 1 hex mesh (MEDIT), one hex sheared, and a two-node skeleton.
 file(WRITE ${RV_DIR}/hexes.mesh "MeshVersionFormatted 2\nDimension 3\nVertices\n12\n0 0 0 0\n1 0 0 0\n2 0 0 0\n0 1 0 0\n1 1 0 0\n2 1 0 0\n0 0 1 0\n1 0 1 0\n2.6 0 1 0\n0 1 1 0\n1 1 1 0\n2.6 1 1 0\nHexahedra\n2\n1 2 5 4 7 8 11 10 0\n2 3 6 5 8 9 12 11 0\nEnd\n")
+file(WRITE ${RV_DIR}/three_labels.txt "0\n1\n2\n")
 file(WRITE ${RV_DIR}/line.skel "ID Cx Cy Cz RADIUS #NEIGHBORS NEIGHBORS_LIST\n2\n0 0 0.2 0 0.1 1 1\n1 0 0.6 0 0.15 1 0\n")
 
 polyskel_add_cli_test(NAME render_mesh ARGS render ${spot} -o ${RV_DIR}/spot.png --size 256 --json
@@ -17,8 +18,8 @@ polyskel_add_cli_test(NAME render_skeleton_glb ARGS render ${spot} --skeleton ${
 polyskel_add_cli_test(NAME render_poses ARGS render ${spot} ${spot} -o ${RV_DIR}/poses.png --size 128 PASS_REGEX "wrote")
 polyskel_add_cli_failure_test(NAME render_refuses_bad_extension OUT_DIR ${RV_DIR}/bad_ext EXPECT ".png or .glb"
                               ARGS render ${spot} -o ${RV_DIR}/bad_ext/out.jpg)
-polyskel_add_cli_failure_test(NAME render_refuses_wrong_label_count OUT_DIR ${RV_DIR}/bad_labels EXPECT "labels"
-                              ARGS render ${spot} --labels ${RV_DIR}/line.skel -o ${RV_DIR}/bad_labels/out.png)
+polyskel_add_cli_failure_test(NAME render_refuses_wrong_label_count OUT_DIR ${RV_DIR}/bad_labels EXPECT "label"
+                              ARGS render ${spot} --labels ${RV_DIR}/three_labels.txt -o ${RV_DIR}/bad_labels/out.png)
 # The server starts, prints its address and stops by itself.
 polyskel_add_cli_test(NAME view_prints_address ARGS view ${RV_DIR} --max-seconds 1
                       PASS_REGEX "serving on http://127\\.0\\.0\\.1:[0-9]+/")
