@@ -196,6 +196,7 @@ class PartSkeletonizer {
     params.min_views = o_.min_views;
     params.loops = o_.recover_loops;
     params.max_loops = genus_;
+    params.hull_radii = o_.hull_radii;
     SkeletonGraph g = detail::voxel_skeleton(grid, params, counts, topo_times);
     for (const auto& [name, s] : topo_times) add_time(name, s);
     stats_.tree_nodes += counts.tree_nodes;

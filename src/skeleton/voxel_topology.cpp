@@ -210,7 +210,63 @@ Forest org_forest(const VoxelGrid& g, const std::vector<std::uint8_t>& strong) {
   return forest;
 }
 
-WorkGraph tree_graph(const VoxelGrid& g, const Forest& forest, const std::vector<std::uint8_t>& strong) {
+// Squared Euclidean distance (in voxels) from every voxel centre to the nearest centre of a voxel
+// outside the hull (outside the grid counts as outside): separable exact EDT [Felzenszwalb-
+// Huttenlocher], one 1D lower-envelope pass per axis.
+std::vector<float> hull_distance2(const VoxelGrid& g) {
+  const std::size_t N = g.size();
+  constexpr float kInf = 1e20f;
+  std::vector<float> d(N);
+  for (std::size_t i = 0; i < N; ++i) d[i] = g.hull[i] ? kInf : 0.0f;
+  const auto pass = [&](int n, int lines, const auto& index_of) {
+    tbb::parallel_for(0, lines, [&](int line) {
+      // Padded by one outside sample at each end (the grid's exterior).
+      std::vector<float> f(static_cast<std::size_t>(n) + 2), out(static_cast<std::size_t>(n));
+      std::vector<int> v(static_cast<std::size_t>(n) + 2);
+      std::vector<float> z(static_cast<std::size_t>(n) + 3);
+      f[0] = 0.0f;
+      f[static_cast<std::size_t>(n) + 1] = 0.0f;
+      for (int q = 0; q < n; ++q) f[static_cast<std::size_t>(q) + 1] = d[index_of(line, q)];
+      int k = 0;
+      v[0] = 0;
+      z[0] = -kInf;
+      z[1] = kInf;
+      for (int q = 1; q < n + 2; ++q) {
+        const auto fq = f[static_cast<std::size_t>(q)];
+        if (fq >= kInf) continue;
+        while (true) {
+          const int p = v[static_cast<std::size_t>(k)];
+          const float sx = ((fq + static_cast<float>(q) * q) - (f[static_cast<std::size_t>(p)] + static_cast<float>(p) * p)) /
+                           (2.0f * static_cast<float>(q - p));
+          if (sx <= z[static_cast<std::size_t>(k)] && k > 0) {
+            --k;
+            continue;
+          }
+          ++k;
+          v[static_cast<std::size_t>(k)] = q;
+          z[static_cast<std::size_t>(k)] = sx;
+          z[static_cast<std::size_t>(k) + 1] = kInf;
+          break;
+        }
+      }
+      k = 0;
+      for (int q = 1; q <= n; ++q) {
+        while (z[static_cast<std::size_t>(k) + 1] < static_cast<float>(q)) ++k;
+        const int p = v[static_cast<std::size_t>(k)];
+        out[static_cast<std::size_t>(q) - 1] = static_cast<float>(q - p) * static_cast<float>(q - p) + f[static_cast<std::size_t>(p)];
+      }
+      for (int q = 0; q < n; ++q) d[index_of(line, q)] = out[static_cast<std::size_t>(q)];
+    });
+  };
+  const auto idx = [&](int x, int y, int z) { return static_cast<std::size_t>(g.index(x, y, z)); };
+  pass(g.nx, g.ny * g.nz, [&](int line, int q) { return idx(q, line % g.ny, line / g.ny); });
+  pass(g.ny, g.nx * g.nz, [&](int line, int q) { return idx(line % g.nx, q, line / g.nx); });
+  pass(g.nz, g.nx * g.ny, [&](int line, int q) { return idx(line % g.nx, line / g.nx, q); });
+  return d;
+}
+
+WorkGraph tree_graph(const VoxelGrid& g, const Forest& forest, const std::vector<std::uint8_t>& strong,
+                     const std::vector<float>* hull_d2) {
   const std::size_t n = forest.voxel.size();
   WorkGraph w(n);
   for (std::size_t c = 0; c < n; ++c) {
@@ -218,7 +274,11 @@ WorkGraph tree_graph(const VoxelGrid& g, const Forest& forest, const std::vector
     const std::uint32_t k = g.votes[static_cast<std::size_t>(v)];
     w.votes[c] = k;
     w.views[c] = strong[static_cast<std::size_t>(v)] ? g.views[static_cast<std::size_t>(v)] : 0;
-    w.radius[c] = k > 0 ? g.radius[static_cast<std::size_t>(v)] : 0.0;
+    if (hull_d2) {  // the maximal ball of the hull: boundary half a voxel before the outside centre
+      w.radius[c] = std::max(0.5, std::sqrt(static_cast<double>((*hull_d2)[static_cast<std::size_t>(v)])) - 0.5) * g.h;
+    } else {
+      w.radius[c] = k > 0 ? g.radius[static_cast<std::size_t>(v)] : 0.0;
+    }
     w.pos[c] = k > 0 ? Vec3(g.sum[3 * static_cast<std::size_t>(v)], g.sum[3 * static_cast<std::size_t>(v) + 1],
                             g.sum[3 * static_cast<std::size_t>(v) + 2]) / static_cast<double>(k)
                      : g.center(v);
@@ -728,10 +788,12 @@ SkeletonGraph voxel_skeleton(const VoxelGrid& grid, const TopologyParams& params
   const double zone_scale = params.zone_scale;
   const std::vector<std::uint8_t> strong = consistent_voxels(grid, params.min_views, zone_scale);
   const Forest forest = org_forest(grid, strong);
-  WorkGraph w = tree_graph(grid, forest, strong);
+  std::vector<float> hull_d2;
+  if (params.hull_radii) hull_d2 = hull_distance2(grid);
+  WorkGraph w = tree_graph(grid, forest, strong, params.hull_radii ? &hull_d2 : nullptr);
   w.tolerance = std::sqrt(3.0) * grid.h;
   prune_weak_leaves(w, params.min_views);
-  propagate_radii(w);
+  if (!params.hull_radii) propagate_radii(w);
   for (int v = 0; v < w.size(); ++v) counts.tree_nodes += w.alive[static_cast<std::size_t>(v)];
   times.emplace_back("spanning_tree", timer.seconds());
   timer.reset();

@@ -96,6 +96,15 @@ struct NaiveSkeletonOptions {
   /// Visual-hull components with fewer voxels than this fraction of the largest are dropped
   /// (outliers, sampling debris; a connected part gives one component). Not in the thesis.
   double min_component_fraction = 0.01;
+  /// Node radii (the zones of influence of §5.1.4 and the output radii): the distance from the
+  /// voxel to the boundary of the (carved) visual hull, an exact 3D distance transform on the
+  /// grid, i.e. the maximal ball of §5.1.2 measured in 3D. false: Eq. 5.5, the minimum of the
+  /// two silhouette thicknesses over the voxel's votes, which spurious many-to-many matches
+  /// make too small (noisy silhouettes: every spur survives the core extraction) and parts
+  /// overlapping in every view too large. Off by default: measured worse on the noisy horse
+  /// (103 leaves instead of 63: noisy surfaces make the carved hull porous) and on the 10x
+  /// decimated one (Hausdorff 5.5% instead of 4.1% of the diagonal).
+  bool hull_radii = false;
   bool recover_loops = true;     ///< loop recovery of §5.1.4 (off: a forest)
   bool carve_solid = true;       ///< meshes: drop hull voxels outside the solid (see above)
   SmoothingOptions smoothing;    ///< final Laplacian smoothing (§5.1.4)

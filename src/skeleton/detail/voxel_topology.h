@@ -69,7 +69,8 @@ struct TopologyParams {
   int min_views = 2;
   bool loops = true;
   int max_loops = -1;  ///< known number of tunnels (closed manifold input); -1: the hull's b1
-  int betti_closing = 1;  ///< voxels of closing before the hull's b1 is counted (see hull_first_betti)
+  int betti_closing = 1;
+  bool hull_radii = false;  ///< radii = distance to the hull boundary (else Eq. 5.5's minimum)  ///< voxels of closing before the hull's b1 is counted (see hull_first_betti)
 };
 
 /// ORG spanning forest of the hull voxels, weak-leaf pruning, perceptual core extraction,
