@@ -112,6 +112,7 @@ int main(int argc, char** argv) {
     else out = argv[i];
   }
   std::filesystem::create_directories(out);
+  (void)use_cgal;
   fmt::print("{:<16} {:>6} | {:>8} {:>7} {:>7} {:>5} {:>4} {:>4} {:>5} | {:>8} {:>7} {:>7} {:>5} | {:>6}\n", "mesh", "faces",
              method + " cpu", "mean%", "max%", "loops", "comp", "leaf", "joint", "cgal cpu", "mean%", "max%", "loops", "ratio");
   for (const test::AxisTube& s : test::axis_tubes()) {
