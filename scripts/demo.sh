@@ -35,6 +35,19 @@ with open(src) as fin, open(dst, "w") as fout:
 PY
   [ -f "$out/spot_moved.obj" ] && { "$bin" register "$model" "$out/spot_moved.obj" -o "$out/spot_aligned.obj" || status=$?; }
 fi
+echo "== Pictures (polyskel render; glTF in polycube/labeling.glb; browse with: $bin view $out)"
+pictures=()
+picture() {  # picture OUT.png ARGS...: render, and list OUT.png when it was written
+  local png=$1; shift
+  "$bin" -q render "$@" -o "$png" >/dev/null && pictures+=("$png") || status=$?
+}
+picture "$out/spot_views.png" "$model" --grid
+[ -f "$out/polycube/labeling.txt" ] && picture "$out/labeling.png" "$model" --labels "$out/polycube/labeling.txt" \
+  --glb "$out/polycube/labeling.glb" --title "spot: PolyCut labelling"
+[ -f "$out/skeleton.skel" ] && picture "$out/skeleton.png" "$model" --skeleton "$out/skeleton.skel" --title "spot: curve-skeleton"
+[ -f "$out/spot_aligned.obj" ] && picture "$out/registration.png" "$out/spot_aligned.obj" "$out/spot_moved.obj" \
+  --title "spot aligned onto its moved copy"
+printf '   %s\n' "${pictures[@]}"
 echo "== demo finished (status $status); outputs:"
 find "$out" -maxdepth 2 -type f | sort | sed 's/^/   /'
 exit $status

@@ -185,25 +185,26 @@ RgbImage render_picture(const PictureContent& content, const PictureOptions& opt
     }
   }
   // Title and notes, top left; legend, top right; colour bar under the legend.
-  int y = 6 * scale;
+  // When the text would run into the legend, the legend goes under the text instead.
+  int y = 6 * scale, text_right = 0;
   if (!content.title.empty()) {
     draw_text(image, 6 * scale, y, content.title, kInk, scale + 1);
+    text_right = text_size(content.title, scale + 1).first;
     y += 12 * (scale + 1);
   }
-  const int note_scale = scale;
   for (const auto& note : deco.notes) {
-    draw_text(image, 6 * scale, y, note, {70, 70, 70}, note_scale);
-    y += 10 * note_scale;
+    draw_text(image, 6 * scale, y, note, {70, 70, 70}, scale);
+    text_right = std::max(text_right, text_size(note, scale).first);
+    y += 10 * scale;
   }
+  text_right += 6 * scale;
   int legend_w = 0;
   for (const auto& e : deco.legend) legend_w = std::max(legend_w, text_size(e.caption, scale).first);
   legend_w += 20 * scale;
-  int ly = 6 * scale;
-  if (!deco.legend.empty()) ly += draw_legend(image, n - legend_w - 6 * scale, ly, deco.legend, scale) + 6 * scale;
-  if (deco.quality_bar) {
-    const int bar_x = n - 80 * scale;
-    draw_color_bar(image, bar_x, ly, n / 5, 0.0, 1.0, "SJ", &quality_color_of, scale);
-  }
+  const bool below = text_right + legend_w + 12 * scale > n;
+  int lx = below ? 6 * scale : n - legend_w - 6 * scale, ly = below ? y + 4 * scale : 6 * scale;
+  if (!deco.legend.empty()) ly += draw_legend(image, lx, ly, deco.legend, scale) + 6 * scale;
+  if (deco.quality_bar) draw_color_bar(image, below ? lx : n - 80 * scale, ly, n / 5, 0.0, 1.0, "SJ", &quality_color_of, scale);
   return image;
 }
 
