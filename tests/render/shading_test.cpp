@@ -73,6 +73,7 @@ TEST(Shading, skeleton_nodes_and_edges_are_drawn) {
   s.nodes << -0.5, 0, 0, 0.5, 0, 0;
   s.radius = Eigen::Vector2d(0.1, 0.2);
   s.edges = {{0, 1}};
+  s.node_scale = 0.3;
   scene.skeletons.push_back(s);
   const RgbImage image = render_scene(scene, front_camera(100, 1.0));
   EXPECT_NE(image(50, 50), kWhite);         // edge in the middle
