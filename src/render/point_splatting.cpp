@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "polyskel/core/error.h"
+#include "polyskel/geometry/point_neighbours.h"
 
 namespace polyskel::render {
 
@@ -33,41 +34,12 @@ double estimate_point_spacing(const Eigen::MatrixX3d& points) {
   // A surface of extent ~diag sampled by n points has spacing ~ diag / sqrt(n); cells of twice
   // that keep the nearest neighbour within the 27 cells around a point nearly always.
   const double cell = 2.0 * diag / std::sqrt(static_cast<double>(n));
-  using Key = std::int64_t;
-  const auto key_of = [&](const Eigen::RowVector3d& p, int dx, int dy, int dz) -> Key {
-    const Key x = static_cast<Key>(std::floor((p.x() - lo.x()) / cell)) + dx;
-    const Key y = static_cast<Key>(std::floor((p.y() - lo.y()) / cell)) + dy;
-    const Key z = static_cast<Key>(std::floor((p.z() - lo.z()) / cell)) + dz;
-    return (x * 2097152 + y) * 2097152 + z;
-  };
-  std::unordered_map<Key, std::vector<Eigen::Index>> grid;
-  grid.reserve(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) grid[key_of(points.row(i), 0, 0, 0)].push_back(i);
   constexpr Eigen::Index kMaxProbes = 20000;
   constexpr int kNeighbours = 6;
   const Eigen::Index n_probe = std::min(n, kMaxProbes);
-  std::vector<double> kth(static_cast<std::size_t>(n_probe), -1.0);
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n_probe, 256), [&](const auto& range) {
-    std::vector<double> d2;
-    for (Eigen::Index k = range.begin(); k < range.end(); ++k) {
-      const Eigen::Index i = k * n / n_probe;
-      const Eigen::RowVector3d p = points.row(i);
-      d2.clear();
-      for (int dx = -1; dx <= 1; ++dx)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dz = -1; dz <= 1; ++dz) {
-            const auto it = grid.find(key_of(p, dx, dy, dz));
-            if (it == grid.end()) continue;
-            for (const Eigen::Index j : it->second) {
-              const double d = (points.row(j) - p).squaredNorm();
-              if (d > 0.0) d2.push_back(d);  // duplicates say nothing about density
-            }
-          }
-      if (static_cast<int>(d2.size()) < kNeighbours) continue;
-      std::nth_element(d2.begin(), d2.begin() + (kNeighbours - 1), d2.end());
-      kth[static_cast<std::size_t>(k)] = std::sqrt(d2[kNeighbours - 1]);
-    }
-  });
+  std::vector<Eigen::Index> probes(static_cast<std::size_t>(n_probe));
+  for (Eigen::Index k = 0; k < n_probe; ++k) probes[static_cast<std::size_t>(k)] = k * n / n_probe;
+  std::vector<double> kth = geometry::kth_neighbour_distances(points, probes, kNeighbours, cell, 1);
   kth.erase(std::remove(kth.begin(), kth.end(), -1.0), kth.end());
   if (kth.empty()) return cell;  // every point isolated at this scale: the cell is an upper bound
   const auto mid = kth.begin() + static_cast<std::ptrdiff_t>(kth.size() / 2);

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "detail/shape_parts.h"
 
+#include "polyskel/geometry/point_neighbours.h"
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -63,41 +65,14 @@ std::vector<double> local_point_spacing(const Eigen::MatrixX3d& points, int k, d
   if (n < 2 || k < 1 || !(fallback > 0.0)) return out;
   // Cells of twice the fallback (the typical spacing): the k-th neighbour of a point sampled at
   // up to ~2x the typical step lies in the 5^3 cells around it.
-  const Eigen::RowVector3d lo = points.colwise().minCoeff();
   const double cell = 2.0 * fallback;
-  using Key = std::int64_t;
-  const auto key_of = [&](const Eigen::RowVector3d& p, int dx, int dy, int dz) -> Key {
-    const Key x = static_cast<Key>(std::floor((p.x() - lo.x()) / cell)) + dx;
-    const Key y = static_cast<Key>(std::floor((p.y() - lo.y()) / cell)) + dy;
-    const Key z = static_cast<Key>(std::floor((p.z() - lo.z()) / cell)) + dz;
-    return (x * 2097152 + y) * 2097152 + z;
-  };
-  std::unordered_map<Key, std::vector<Eigen::Index>> grid;
-  grid.reserve(static_cast<std::size_t>(n));
-  for (Eigen::Index i = 0; i < n; ++i) grid[key_of(points.row(i), 0, 0, 0)].push_back(i);
+  std::vector<Eigen::Index> all(static_cast<std::size_t>(n));
+  std::iota(all.begin(), all.end(), Eigen::Index{0});
+  const std::vector<double> kth = geometry::kth_neighbour_distances(points, all, k, cell, 2);
   const double to_step = 1.0 / std::sqrt(static_cast<double>(k) / M_PI);
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n, 512), [&](const auto& range) {
-    std::vector<double> d2;
-    for (Eigen::Index i = range.begin(); i < range.end(); ++i) {
-      const Eigen::RowVector3d p = points.row(i);
-      d2.clear();
-      for (int dx = -2; dx <= 2; ++dx)
-        for (int dy = -2; dy <= 2; ++dy)
-          for (int dz = -2; dz <= 2; ++dz) {
-            const auto it = grid.find(key_of(p, dx, dy, dz));
-            if (it == grid.end()) continue;
-            for (const Eigen::Index j : it->second) {
-              const double d = (points.row(j) - p).squaredNorm();
-              if (d > 0.0) d2.push_back(d);
-            }
-          }
-      if (static_cast<int>(d2.size()) < k) continue;
-      std::nth_element(d2.begin(), d2.begin() + (k - 1), d2.end());
-      const double step = std::sqrt(d2[static_cast<std::size_t>(k) - 1]) * to_step;
-      // Beyond the search radius the k-th neighbour may be missed: cap at what the cells see.
-      out[static_cast<std::size_t>(i)] = std::min(step, 2.0 * cell * to_step);
-    }
-  });
+  for (std::size_t i = 0; i < kth.size(); ++i)
+    if (kth[i] >= 0.0)  // beyond the search radius the k-th neighbour may be missed: cap at what the cells see
+      out[i] = std::min(kth[i] * to_step, 2.0 * cell * to_step);
   return out;
 }
 
