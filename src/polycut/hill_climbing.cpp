@@ -24,13 +24,6 @@ int count_turning_points(const TriMesh& mesh, const ChartAnalysis& analysis,
 
 namespace {
 
-double mean_edge_length(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency) {
-  double total = 0.0;
-  for (int e = 0; e < adjacency.n_edges(); ++e)
-    total += (mesh.vertex(adjacency.edges(e, 0)) - mesh.vertex(adjacency.edges(e, 1))).norm();
-  return adjacency.n_edges() > 0 ? total / adjacency.n_edges() : 0.0;
-}
-
 /// Branch b biases the labels of axis kBranchAxis[b] by kBranchSign[b] * delta:
 /// +1 is "less" (the axis becomes costlier), -1 is "more".
 constexpr std::array<int, 6> kBranchAxis = {0, 0, 1, 1, 2, 2};
@@ -61,7 +54,7 @@ class HillClimber {
         radius_(options.bias_radius_rel * geometry::bounding_box(mesh.V).diagonal()),
         locator_(mesh, radius_),
         face_areas_(geometry::face_areas(mesh)),
-        mean_edge_length_(mean_edge_length(mesh, adjacency)),
+        mean_edge_length_(geometry::mean_edge_length(mesh)),
         allowed_(static_cast<size_t>(mesh.n_faces()), kAllLabels),
         frozen_(static_cast<size_t>(mesh.n_faces()), 0) {}
 
