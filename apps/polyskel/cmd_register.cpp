@@ -76,6 +76,7 @@ nlohmann::json result_json(const PoseRegistrationResult& result) {
           {"curvature_roi_area_fraction", s.curvature_roi_area_fraction},
           {"candidates", s.n_candidates},
           {"chosen_candidate", s.chosen_candidate},
+          {"trimming_rounds", s.trimming_rounds},
           {"seeds", s.n_seeds},
           {"sigma", s.sigma},
           {"epsilon", s.epsilon},
@@ -208,6 +209,15 @@ void register_register(CLI::App& app, const GlobalOptions& /*global*/) {
                       "largest: the thesis' largest-area ROI; consensus: fit the largest candidates and keep the one "
                       "most vertices agree with (default: largest)")
       ->transform(CLI::CheckedTransformer(choices, CLI::ignore_case));
+  const std::map<std::string, registration::RoiFit> fits{{"least-squares", registration::RoiFit::LeastSquares},
+                                                          {"trimmed", registration::RoiFit::Trimmed}};
+  command->add_option("--fit", o.roi_fit,
+                      "least-squares: the thesis' fit on the whole ROI; trimmed: least trimmed squares on the ROI "
+                      "(keeps the best-fitting --trimmed-fraction of its area; default: least-squares)")
+      ->transform(CLI::CheckedTransformer(fits, CLI::ignore_case));
+  command->add_option("--trimmed-fraction", o.trimmed_area_fraction,
+                      "trimmed fit: fraction of the ROI's area kept (default 0.5)")
+      ->check(CLI::Range(0.0, 1.0));
   command->add_option("--sigma-factor", o.roi.sigma_factor, "Eq. A.3 factor of sigma (default 0.2)")
       ->check(CLI::PositiveNumber);
   command->add_option("--low-deviation-fraction", o.roi.low_deviation_fraction,

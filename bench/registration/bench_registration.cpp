@@ -23,6 +23,7 @@
 #include "polyskel/geometry/mesh_measures.h"
 #include "polyskel/geometry/subdivision.h"
 #include "polyskel/io/read_mesh.h"
+#include "polyskel/registration/gaussian_curvature.h"
 #include "polyskel/registration/icp.h"
 #include "polyskel/registration/pose_registration.h"
 #include "registration/articulated_pose.h"
@@ -36,10 +37,22 @@ namespace {
 
 constexpr double kDegree = std::numbers::pi / 180.0;
 
-PoseRegistrationOptions with_choice(RoiChoice choice) {
+PoseRegistrationOptions with_choice(RoiChoice choice, RoiFit fit = RoiFit::LeastSquares) {
   PoseRegistrationOptions options;
   options.roi_choice = choice;
+  options.roi_fit = fit;
   return options;
+}
+
+/// The methods compared: the thesis, its ROI with a trimmed fit, and the consensus choice.
+struct Method {
+  const char* name;
+  PoseRegistrationOptions options;
+};
+std::vector<Method> methods() {
+  return {{"thesis", with_choice(RoiChoice::LargestArea)},
+          {"trimmed", with_choice(RoiChoice::LargestArea, RoiFit::Trimmed)},
+          {"consensus", with_choice(RoiChoice::Consensus)}};
 }
 
 template <class F>
@@ -106,10 +119,10 @@ int run_synthetic() {
                    test::rotation_error_degrees(motion.rotation, truth.rotation), rms / diagonal, roi_fraction,
                    1e3 * seconds);
       };
-      for (auto [name, choice] : {std::pair{"thesis", RoiChoice::LargestArea}, std::pair{"consensus", RoiChoice::Consensus}}) {
+      for (const Method& method : methods()) {
         PoseRegistrationResult result;
-        const double seconds = median_seconds(5, [&] { result = register_poses(c.mesh, target, with_choice(choice)); });
-        report(name, result.motion, result.stats.roi_area_fraction, seconds);
+        const double seconds = median_seconds(5, [&] { result = register_poses(c.mesh, target, method.options); });
+        report(method.name, result.motion, result.stats.roi_area_fraction, seconds);
       }
       IcpResult icp;
       const double seconds = median_seconds(3, [&] { icp = icp_point_to_point(c.mesh.V, target.V); });
@@ -126,6 +139,23 @@ fs::path find_reference(const std::vector<fs::path>& files) {
   return files.front();
 }
 
+/// Residual statistics of a motion over all vertices: RMS, median, and the area fraction
+/// brought within 1% of the diagonal (the part the motion aligns; ground truth is unknown on
+/// real poses, so this and the picture are what tells a torso fit from a compromise).
+struct Residuals {
+  double rms = 0.0, median = 0.0, aligned_area = 0.0;
+};
+Residuals residuals(const RigidMotion& motion, const Eigen::MatrixX3d& source, const TriMesh& target,
+                    const Eigen::VectorXd& area, double diagonal) {
+  const Eigen::VectorXd r = (apply_rigid_motion(motion, source) - target.V).rowwise().norm();
+  std::vector<double> sorted(r.data(), r.data() + r.size());
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2), sorted.end());
+  double aligned = 0.0;
+  for (Eigen::Index v = 0; v < r.size(); ++v)
+    if (r(v) <= 0.01 * diagonal) aligned += area(v);
+  return {std::sqrt(r.squaredNorm() / static_cast<double>(r.size())), sorted[sorted.size() / 2], aligned / area.sum()};
+}
+
 int run_sequence(const fs::path& folder, const std::string& reference_name) {
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(folder))
@@ -135,37 +165,45 @@ int run_sequence(const fs::path& folder, const std::string& reference_name) {
   const fs::path reference_path = reference_name.empty() ? find_reference(files) : folder / reference_name;
   const TriMesh reference = io::read_mesh(reference_path);
   const double diagonal = geometry::bounding_box(reference.V).diagonal();
-  fmt::print("reference {} ({} vertices), diagonal {:.4g}\n", reference_path.filename().string(), reference.n_vertices(),
-             diagonal);
-  fmt::print("{:<22} | {:>8} {:>9} {:>9} {:>7} | {:>8} {:>9} {:>9} {:>7} | {:>9} {:>9} {:>7} | {:>9}\n", "pose",
-             "thesis", "RMSroi%", "RMSall%", "ms", "consens", "RMSroi%", "RMSall%", "ms", "ICP RMSall%",
-             "ICP(M)%", "ms", "cons.dR");
-  fmt::print("{:<22} | {:>8} {:>9} {:>9} {:>7} | {:>8} {:>9} {:>9} {:>7} | {:>9} {:>9} {:>7} | {:>9}\n", "",
-             "ROIfrac", "", "", "", "ROIfrac", "", "", "", "", "", "", "deg");
+  fmt::print("reference {} ({} vertices), diagonal {:.4g}; distances in % of the diagonal; aligned = area "
+             "fraction within 1%; ICP(M) = ICP after a random rigid motion of the pose\n",
+             reference_path.filename().string(), reference.n_vertices(), diagonal);
+  fmt::print("{:<16} {:<10} {:>8} {:>8} {:>8} {:>8} {:>8} {:>7} {:>8}\n", "pose", "method", "ROIfrac", "RMSroi",
+             "RMSall", "median", "aligned", "ms", "dR(deg)");
   std::mt19937_64 rng(7);
+  const auto pct = [&](double x) { return 100.0 * x / diagonal; };
   for (const auto& path : files) {
     if (path == reference_path) continue;
     const TriMesh pose = io::read_mesh(path);
-    PoseRegistrationResult thesis, consensus;
-    const double t_thesis = median_seconds(3, [&] { thesis = register_poses(pose, reference, with_choice(RoiChoice::LargestArea)); });
-    const double t_consensus = median_seconds(3, [&] { consensus = register_poses(pose, reference, with_choice(RoiChoice::Consensus)); });
+    const Eigen::VectorXd area = compute_gaussian_curvature(pose).area;
+    const std::string name = path.stem().string();
+    RigidMotion thesis_motion;
+    for (const Method& method : methods()) {
+      PoseRegistrationResult result;
+      const double seconds = median_seconds(3, [&] { result = register_poses(pose, reference, method.options); });
+      if (std::string(method.name) == "thesis") thesis_motion = result.motion;
+      const Residuals r = residuals(result.motion, pose.V, reference, area, diagonal);
+      // dR: angle between this method's rotation and the thesis'.
+      fmt::print("{:<16} {:<10} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>8.3f} {:>7.1f} {:>8.2f}{}\n", name, method.name,
+                 result.stats.roi_area_fraction, pct(result.stats.rms_roi), pct(r.rms), pct(r.median), r.aligned_area,
+                 1e3 * seconds, test::rotation_error_degrees(result.motion.rotation, thesis_motion.rotation),
+                 result.valid ? "" : "  invalid: " + result.invalid_reason);
+    }
     // ICP from the identity: once as given (the poses come roughly aligned), once after a
     // random rigid motion of the pose (what the thesis' tests did).
-    IcpResult icp, icp_moved;
+    IcpResult icp;
     const double t_icp = median_seconds(1, [&] { icp = icp_point_to_point(pose.V, reference.V); });
+    const Residuals r = residuals(icp.motion, pose.V, reference, area, diagonal);
+    fmt::print("{:<16} {:<10} {:>8} {:>8} {:>8.3f} {:>8.3f} {:>8.3f} {:>7.0f} {:>8.2f}\n", name, "icp", "-", "-",
+               pct(r.rms), pct(r.median), r.aligned_area, 1e3 * t_icp,
+               test::rotation_error_degrees(icp.motion.rotation, thesis_motion.rotation));
     const RigidMotion M{test::random_rotation(rng), test::random_translation(rng, 0.5 * diagonal)};
     const Eigen::MatrixX3d moved = apply_rigid_motion(M, pose.V);
-    icp_moved = icp_point_to_point(moved, reference.V);
-    const double icp_rms = rms_distance(apply_rigid_motion(icp.motion, pose.V), reference.V);
-    const double icp_moved_rms = rms_distance(apply_rigid_motion(icp_moved.motion, moved), reference.V);
-    // Angle between the two ROI choices' rotations.
-    const double choice_gap = test::rotation_error_degrees(thesis.motion.rotation, consensus.motion.rotation);
-    const auto pct = [&](double x) { return 100.0 * x / diagonal; };
-    fmt::print("{:<22} | {:>8.3f} {:>9.3f} {:>9.3f} {:>7.1f} | {:>8.3f} {:>9.3f} {:>9.3f} {:>7.1f} | {:>9.3f} {:>9.3f} {:>7.0f} | {:>9.2f}\n",
-               path.filename().string(), thesis.stats.roi_area_fraction, pct(thesis.stats.rms_roi),
-               pct(thesis.stats.rms_all), 1e3 * t_thesis, consensus.stats.roi_area_fraction, pct(consensus.stats.rms_roi),
-               pct(consensus.stats.rms_all), 1e3 * t_consensus, pct(icp_rms), pct(icp_moved_rms), 1e3 * t_icp, choice_gap);
-    if (!thesis.valid || !consensus.valid) fmt::print("  invalid: {} / {}\n", thesis.invalid_reason, consensus.invalid_reason);
+    IcpResult icp_moved;
+    const double t_moved = median_seconds(1, [&] { icp_moved = icp_point_to_point(moved, reference.V); });
+    const Residuals rm = residuals(icp_moved.motion, moved, reference, area, diagonal);
+    fmt::print("{:<16} {:<10} {:>8} {:>8} {:>8.3f} {:>8.3f} {:>8.3f} {:>7.0f} {:>8}\n", name, "icp(M)", "-", "-",
+               pct(rm.rms), pct(rm.median), rm.aligned_area, 1e3 * t_moved, "-");
   }
   return 0;
 }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include <fmt/format.h>
 
@@ -30,6 +31,15 @@ void PoseRegistrationOptions::validate() const {
   if (!(min_candidate_area_ratio >= 0.0 && min_candidate_area_ratio <= 1.0))
     throw InvalidInputError(fmt::format("PoseRegistrationOptions.min_candidate_area_ratio must be in [0,1], got {}",
                                         min_candidate_area_ratio));
+  if (!(trimmed_area_fraction > 0.0 && trimmed_area_fraction <= 1.0))
+    throw InvalidInputError(fmt::format("PoseRegistrationOptions.trimmed_area_fraction must be in (0,1], got {}",
+                                        trimmed_area_fraction));
+  if (max_trimming_rounds < 1)
+    throw InvalidInputError(
+        fmt::format("PoseRegistrationOptions.max_trimming_rounds must be >= 1, got {}", max_trimming_rounds));
+  if (roi_fit == RoiFit::Trimmed && roi_choice != RoiChoice::LargestArea)
+    throw InvalidInputError("PoseRegistrationOptions.roi_fit Trimmed needs roi_choice LargestArea (consensus picks "
+                            "its own inliers)");
   if (max_consensus_rounds < 1)
     throw InvalidInputError(
         fmt::format("PoseRegistrationOptions.max_consensus_rounds must be >= 1, got {}", max_consensus_rounds));
@@ -128,6 +138,47 @@ void tighten(Consensus& consensus, const TriMesh& source, const TriMesh& target,
       options);
 }
 
+/// RoiFit::Trimmed: concentration steps of least trimmed squares on `roi`, from `fit`.
+/// Each round keeps the ROI vertices of smallest residual (ties: lower index) until they cover
+/// trimmed_area_fraction of the ROI's area and refits on them, area-weighted; it stops when the
+/// kept set repeats. `kept` receives the set of the returned fit, ascending.
+RigidFitResult trimmed_fit(RigidFitResult fit, const TriMesh& source, const TriMesh& target, const std::vector<int>& roi,
+                           const Eigen::VectorXd& area, const PoseRegistrationOptions& options, std::vector<int>& kept,
+                           int& rounds) {
+  kept = roi;
+  rounds = 0;
+  const double wanted_area = options.trimmed_area_fraction * area_of(roi, area);
+  std::vector<double> residual(roi.size());
+  std::vector<int> order(roi.size());
+  for (int round = 0; round < options.max_trimming_rounds; ++round) {
+    tbb::parallel_for(size_t{0}, roi.size(), [&](size_t k) {
+      residual[k] = (fit.motion.apply(source.vertex(roi[k])) - target.vertex(roi[k])).squaredNorm();
+    });
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) {
+      return residual[static_cast<size_t>(a)] < residual[static_cast<size_t>(b)] ||
+             (residual[static_cast<size_t>(a)] == residual[static_cast<size_t>(b)] && a < b);
+    });
+    std::vector<int> next;
+    double covered = 0.0;
+    for (int k : order) {
+      if (covered >= wanted_area && next.size() >= 3) break;
+      next.push_back(roi[static_cast<size_t>(k)]);
+      covered += area(roi[static_cast<size_t>(k)]);
+    }
+    std::sort(next.begin(), next.end());
+    if (next == kept) break;
+    std::vector<double> weights(next.size());
+    for (size_t k = 0; k < next.size(); ++k) weights[k] = area(next[k]);
+    const RigidFitResult refit = fit_rigid_motion_weighted(source.V, target.V, next, weights, options.fit);
+    if (!refit.valid) break;  // keep the last valid fit
+    fit = refit;
+    kept = std::move(next);
+    ++rounds;
+  }
+  return fit;
+}
+
 void fill_stats(PoseRegistrationResult& result, const TriMesh& source, const TriMesh& target,
                 const RoiCandidates& rois) {
   auto& stats = result.stats;
@@ -178,9 +229,12 @@ PoseRegistrationResult register_poses(const TriMesh& source, const TriMesh& targ
   if (options.roi_choice == RoiChoice::LargestArea) {
     stats.chosen_candidate = 0;
     result.curvature_roi = rois.candidates[0].vertices;
-    const RigidFitResult fit = fit_rigid_motion(source.V, target.V, result.curvature_roi, options.fit);
-    stats.times.emplace_back("fit", timer.seconds());
+    RigidFitResult fit = fit_rigid_motion(source.V, target.V, result.curvature_roi, options.fit);
     result.roi = result.curvature_roi;
+    if (fit.valid && options.roi_fit == RoiFit::Trimmed)
+      fit = trimmed_fit(fit, source, target, result.curvature_roi, rois.area, options, result.roi,
+                        stats.trimming_rounds);
+    stats.times.emplace_back("fit", timer.seconds());
     result.valid = fit.valid;
     result.motion = fit.motion;
     if (!fit.valid) result.invalid_reason = "degenerate ROI: " + fit.invalid_reason;

@@ -49,10 +49,12 @@ RigidFitResult degenerate(int n_points, std::string reason) {
   return result;
 }
 
-}  // namespace
-
-RigidFitResult fit_rigid_motion(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d& target,
-                                std::span<const int> indices, const RigidFitOptions& options) {
+/// The fit of Eq. A.6-A.10 with a weight per correspondence: weight(k) is the weight of
+/// indices[k]. With unit weights every sum below is the unweighted one, operation for
+/// operation (x * 1.0 == x, sum / n == sum of ones), so both public fits share this code.
+template <class Weight>
+RigidFitResult fit_weighted(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d& target,
+                            std::span<const int> indices, Weight&& weight, const RigidFitOptions& options) {
   options.validate();
   if (source.rows() != target.rows())
     throw InvalidInputError(fmt::format("rigid fit: {} source points but {} target points",
@@ -63,20 +65,26 @@ RigidFitResult fit_rigid_motion(const Eigen::MatrixX3d& source, const Eigen::Mat
   const int n = static_cast<int>(indices.size());
   if (n < 3) return degenerate(n, fmt::format("{} point(s): a rigid fit needs 3 non-collinear points", n));
 
-  // Eq. A.8: centroids; Eq. A.9: centred vectors. Two passes keep the covariance accurate
-  // far from the origin (the 1e-9 recovery test depends on it).
+  // Eq. A.8: (weighted) centroids; Eq. A.9: centred vectors. Two passes keep the covariance
+  // accurate far from the origin (the 1e-9 recovery test depends on it).
   Vec3 centroid = Vec3::Zero(), centroid_target = Vec3::Zero();
-  for (int i : indices) {
-    centroid += source.row(i).transpose();
-    centroid_target += target.row(i).transpose();
+  double total_weight = 0.0;
+  for (size_t k = 0; k < indices.size(); ++k) {
+    const double w = weight(k);
+    centroid += w * source.row(indices[k]).transpose();
+    centroid_target += w * target.row(indices[k]).transpose();
+    total_weight += w;
   }
-  centroid /= n;
-  centroid_target /= n;
+  if (!(total_weight > 0.0) || !std::isfinite(total_weight))
+    return degenerate(n, "the weights do not sum to a positive number");
+  centroid /= total_weight;
+  centroid_target /= total_weight;
   if (!centroid.allFinite() || !centroid_target.allFinite())
     return degenerate(n, "non-finite coordinates");
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // X Y^T of Eq. A.10
-  for (int i : indices)
-    covariance += (source.row(i).transpose() - centroid) * (target.row(i).transpose() - centroid_target).transpose();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // X W Y^T of Eq. A.10
+  for (size_t k = 0; k < indices.size(); ++k)
+    covariance += weight(k) * (source.row(indices[k]).transpose() - centroid) *
+                  (target.row(indices[k]).transpose() - centroid_target).transpose();
 
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Vec3 singular = svd.singularValues();
@@ -97,10 +105,28 @@ RigidFitResult fit_rigid_motion(const Eigen::MatrixX3d& source, const Eigen::Mat
   result.valid = true;
   result.n_points = n;
   double sum = 0.0;
-  for (int i : indices)
-    sum += (result.motion.apply(source.row(i).transpose()) - target.row(i).transpose()).squaredNorm();
-  result.rms = std::sqrt(sum / n);
+  for (size_t k = 0; k < indices.size(); ++k)
+    sum += weight(k) * (result.motion.apply(source.row(indices[k]).transpose()) -
+                        target.row(indices[k]).transpose()).squaredNorm();
+  result.rms = std::sqrt(sum / total_weight);
   return result;
+}
+
+}  // namespace
+
+RigidFitResult fit_rigid_motion(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d& target,
+                                std::span<const int> indices, const RigidFitOptions& options) {
+  return fit_weighted(source, target, indices, [](size_t) { return 1.0; }, options);
+}
+
+RigidFitResult fit_rigid_motion_weighted(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d& target,
+                                         std::span<const int> indices, std::span<const double> weights,
+                                         const RigidFitOptions& options) {
+  if (weights.size() != indices.size())
+    throw InvalidInputError(fmt::format("rigid fit: {} weights for {} points", weights.size(), indices.size()));
+  for (double w : weights)
+    if (!(w >= 0.0 && std::isfinite(w))) throw InvalidInputError(fmt::format("rigid fit: weight {} is not >= 0", w));
+  return fit_weighted(source, target, indices, [&](size_t k) { return weights[k]; }, options);
 }
 
 RigidFitResult fit_rigid_motion(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d& target,

@@ -34,6 +34,12 @@ PoseRegistrationOptions thesis_options() {
   return options;
 }
 
+PoseRegistrationOptions trimmed_options() {
+  PoseRegistrationOptions options;
+  options.roi_fit = RoiFit::Trimmed;
+  return options;
+}
+
 PoseRegistrationOptions consensus_options() {
   PoseRegistrationOptions options;
   options.roi_choice = RoiChoice::Consensus;
@@ -51,12 +57,13 @@ TEST_F(PoseRegistrationTest, random_rigid_motions_are_recovered_exactly) {
   for (int trial = 0; trial < 100; ++trial) {
     const RigidMotion truth{test::random_rotation(rng), test::random_translation(rng, 10.0)};
     const TriMesh target = test::transformed(pose, truth.rotation, truth.translation);
-    for (const auto& options : {consensus_options(), thesis_options()}) {
+    for (const auto& options : {consensus_options(), thesis_options(), trimmed_options()}) {
       const auto result = register_poses(pose, target, options);
       ASSERT_TRUE(result.valid) << result.invalid_reason;
       EXPECT_LT(max_vertex_error(pose, result.motion, truth), kExactRel * diagonal(pose)) << "trial " << trial;
-      // A pure rigid motion keeps every curvature: the ROI is the whole shape.
-      EXPECT_GT(result.stats.roi_area_fraction, 0.999);
+      // A pure rigid motion keeps every curvature: the ROI is the whole shape (the trimmed
+      // fit then uses half of it).
+      EXPECT_GT(result.stats.curvature_roi_area_fraction, 0.999);
     }
   }
 }
@@ -119,6 +126,7 @@ TEST_F(PoseRegistrationTest, articulated_tubes_align_on_the_body) {
   for (bool both : {false, true}) {
     expect_articulated_recovery(tube_case(both), thesis_options(), 3);
     expect_articulated_recovery(tube_case(both), consensus_options(), 3);
+    expect_articulated_recovery(tube_case(both), trimmed_options(), 3);
   }
 }
 
@@ -211,6 +219,12 @@ TEST_F(PoseRegistrationTest, invalid_options_are_rejected) {
   EXPECT_THROW((void)register_poses(pose, pose, options), InvalidInputError);
   options = {};
   options.n_candidates = 0;
+  EXPECT_THROW((void)register_poses(pose, pose, options), InvalidInputError);
+  options = trimmed_options();
+  options.trimmed_area_fraction = 0.0;
+  EXPECT_THROW((void)register_poses(pose, pose, options), InvalidInputError);
+  options = trimmed_options();
+  options.roi_choice = RoiChoice::Consensus;
   EXPECT_THROW((void)register_poses(pose, pose, options), InvalidInputError);
 }
 

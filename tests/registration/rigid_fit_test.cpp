@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <numeric>
 #include <random>
 
 #include "polyskel/core/error.h"
@@ -59,6 +60,46 @@ TEST(RigidFit, degenerate_inputs_are_reported_not_nan) {
     EXPECT_TRUE(fit.motion.matrix().allFinite());
     EXPECT_EQ(fit.motion.matrix(), Eigen::Matrix4d::Identity());
   }
+}
+
+TEST(RigidFit, unit_weights_give_the_unweighted_fit_bit_for_bit) {
+  std::mt19937_64 rng(11);
+  const TriMesh mesh = test::bumpy_tube(30, 10);
+  const RigidMotion truth{test::random_rotation(rng), test::random_translation(rng, 4.0)};
+  Eigen::MatrixX3d target = apply_rigid_motion(truth, mesh.V);
+  target.row(5) += Vec3(0.3, -0.1, 0.2).transpose();  // not exact, so the RMS is non-zero
+  std::vector<int> indices(static_cast<size_t>(mesh.n_vertices()));
+  std::iota(indices.begin(), indices.end(), 0);
+  const std::vector<double> ones(indices.size(), 1.0);
+  const auto plain = fit_rigid_motion(mesh.V, target, indices);
+  const auto weighted = fit_rigid_motion_weighted(mesh.V, target, indices, ones);
+  ASSERT_TRUE(plain.valid && weighted.valid);
+  EXPECT_EQ(plain.motion.matrix(), weighted.motion.matrix());
+  EXPECT_EQ(plain.rms, weighted.rms);
+}
+
+TEST(RigidFit, zero_weights_ignore_outliers) {
+  std::mt19937_64 rng(12);
+  const TriMesh mesh = test::bumpy_tube(30, 10);
+  const RigidMotion truth{test::random_rotation(rng), test::random_translation(rng, 4.0)};
+  Eigen::MatrixX3d target = apply_rigid_motion(truth, mesh.V);
+  std::vector<int> indices(static_cast<size_t>(mesh.n_vertices()));
+  std::iota(indices.begin(), indices.end(), 0);
+  std::vector<double> weights(indices.size(), 2.0);
+  for (int v = 0; v < mesh.n_vertices(); v += 7) {
+    target.row(v) += Vec3(1.0, 2.0, -1.0).transpose();
+    weights[static_cast<size_t>(v)] = 0.0;
+  }
+  const auto fit = fit_rigid_motion_weighted(mesh.V, target, indices, weights);
+  ASSERT_TRUE(fit.valid);
+  EXPECT_LT((fit.motion.matrix() - truth.matrix()).norm(), 1e-12);
+  EXPECT_LT(fit.rms, 1e-12);
+  std::fill(weights.begin(), weights.end(), 0.0);
+  EXPECT_FALSE(fit_rigid_motion_weighted(mesh.V, target, indices, weights).valid);
+  weights[0] = -1.0;
+  EXPECT_THROW((void)fit_rigid_motion_weighted(mesh.V, target, indices, weights), InvalidInputError);
+  EXPECT_THROW((void)fit_rigid_motion_weighted(mesh.V, target, indices, std::vector<double>(3, 1.0)),
+               InvalidInputError);
 }
 
 TEST(RigidFit, size_mismatch_throws) {

@@ -37,6 +37,20 @@ enum class RoiChoice {
   Consensus,
 };
 
+/// How the rigid motion is fitted on the ROI chosen by RoiChoice::LargestArea.
+enum class RoiFit {
+  /// Thesis (A.4, Eq. A.5-A.10): one least-squares fit on every vertex of the ROI.
+  LeastSquares,
+  /// Beyond the thesis: least trimmed squares restricted to the ROI. Starting from the thesis'
+  /// fit, each round keeps the ROI vertices of smallest residual up to
+  /// `trimmed_area_fraction` of the ROI's area and refits on them, area-weighted (the
+  /// "concentration steps" of P. J. Rousseeuw, K. Van Driessen, "Computing LTS Regression for
+  /// Large Data Sets", Data Mining and Knowledge Discovery 12, 2006), until the kept set is
+  /// stable. A ROI that spans a moving limb is thus fitted on its best-agreeing part; no
+  /// vertex outside the ROI is ever used.
+  Trimmed,
+};
+
 struct PoseRegistrationOptions {
   RoiOptions roi;                          ///< Eq. A.1-A.3
   RigidFitOptions fit;                     ///< Eq. A.5-A.10
@@ -45,6 +59,14 @@ struct PoseRegistrationOptions {
   /// but on the Sumner horse/cat poses, whose bodies flex, it drifts to small stiff parts:
   /// measurements in docs/registration.md.
   RoiChoice roi_choice = RoiChoice::LargestArea;
+  /// See RoiFit. Default: the thesis' LeastSquares (Trimmed is compared with it in
+  /// docs/registration.md). Only with RoiChoice::LargestArea.
+  RoiFit roi_fit = RoiFit::LeastSquares;
+  /// Trimmed: fraction of the ROI's area the final fit keeps (the LTS coverage h / n, with
+  /// areas instead of counts). 0.5 tolerates a moving part of up to half the ROI. Default 0.5.
+  double trimmed_area_fraction = 0.5;
+  /// Trimmed: maximum concentration rounds. Default 50.
+  int max_trimming_rounds = 50;
   /// Consensus: number of largest candidate ROIs that are fitted and grown. Default 5.
   int n_candidates = 5;
   /// Consensus: only candidates with at least this fraction of the largest candidate's area
@@ -78,7 +100,8 @@ struct PoseRegistrationStats {
   double rms_roi = 0.0;            ///< RMS |T(v) - v'| over `roi`, length units
   double rms_all = 0.0;            ///< RMS |T(v) - v'| over all vertices
   double diagonal = 0.0;           ///< bounding-box diagonal of the target
-  StageTimes times;                ///< "curvature+roi", "choice", "fit", seconds
+  int trimming_rounds = 0;         ///< RoiFit::Trimmed: refits done
+  StageTimes times;                ///< "curvature+roi", then "fit" or "choice+fit", seconds
 };
 
 struct PoseRegistrationResult {

@@ -58,6 +58,14 @@ struct RigidFitResult {
 RigidFitResult fit_rigid_motion(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d& target,
                                 std::span<const int> indices, const RigidFitOptions& options = {});
 
+/// Weighted least squares: minimises sum_k w_k |R p_k + t - p'_k|^2 over the rows indices[k]
+/// (weights[k] = w_k >= 0, e.g. vertex areas, so that the fit does not depend on the sampling
+/// density). Same degenerate cases as above, plus weights summing to zero.
+/// @throws InvalidInputError on a size mismatch or a negative / non-finite weight.
+RigidFitResult fit_rigid_motion_weighted(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d& target,
+                                         std::span<const int> indices, std::span<const double> weights,
+                                         const RigidFitOptions& options = {});
+
 /// The same over all rows.
 RigidFitResult fit_rigid_motion(const Eigen::MatrixX3d& source, const Eigen::MatrixX3d& target,
                                 const RigidFitOptions& options = {});
