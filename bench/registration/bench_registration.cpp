@@ -4,7 +4,9 @@
 //
 //   polyskel_bench_registration synthetic            generated articulated pairs, known answer
 //   polyskel_bench_registration sequence DIR [REF]   every pose of DIR aligned to its reference
-//   polyskel_bench_registration speed A B [LEVELS]   A and B 1-to-4 subdivided LEVELS times (2)
+//   polyskel_bench_registration speed A B [LEVELS] [profile RUNS [THREADS]]   A and B 1-to-4
+//       subdivided LEVELS times (2); "profile": RUNS thesis runs only, nothing printed (for a
+//       profiler or an instruction counter; RUNS = 0 measures the reading and subdivision)
 //
 // Prints plain tables on stdout. Times are wall-clock, median of several runs.
 
@@ -19,6 +21,7 @@
 #include <vector>
 
 #include "polyskel/core/log.h"
+#include "polyskel/core/parallel.h"
 #include "polyskel/core/timer.h"
 #include "polyskel/geometry/mesh_measures.h"
 #include "polyskel/geometry/subdivision.h"
@@ -238,7 +241,7 @@ int run_candidates(const fs::path& a, const fs::path& b) {
 }
 
 /// Speed on poses made larger by 1-to-4 subdivision (the same connectivity for every pose).
-int run_speed(const fs::path& a, const fs::path& b, int levels) {
+int run_speed(const fs::path& a, const fs::path& b, int levels, int profile_runs, int profile_threads) {
   TriMesh source = io::read_mesh(a), target = io::read_mesh(b);
   for (int i = 0; i < levels; ++i) {
     source = geometry::subdivide_midpoint(source);
@@ -246,11 +249,17 @@ int run_speed(const fs::path& a, const fs::path& b, int levels) {
   }
   fmt::print("{} vs {}, {} subdivision(s): {} vertices, {} faces\n", a.filename().string(), b.filename().string(),
              levels, source.n_vertices(), source.n_faces());
-  for (auto [name, choice] : {std::pair{"thesis", RoiChoice::LargestArea}, std::pair{"consensus", RoiChoice::Consensus}}) {
+  if (profile_runs >= 0) {  // for a profiler or a counter: the thesis pipeline only
+    ThreadLimit limit(profile_threads);
+    for (int run = 0; run < profile_runs; ++run) (void)register_poses(source, target);
+    return 0;
+  }
+  for (const Method& method : methods()) {
+    const char* name = method.name;
     PoseRegistrationResult result;
     constexpr int kRuns = 9;
     const std::clock_t cpu_start = std::clock();
-    const double seconds = median_seconds(kRuns, [&] { result = register_poses(source, target, with_choice(choice)); });
+    const double seconds = median_seconds(kRuns, [&] { result = register_poses(source, target, method.options); });
     const double cpu_ms = 1e3 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC / kRuns;
     fmt::print("  {:<10} CPU time (all threads) per run {:.1f} ms\n", name, cpu_ms);
     std::string stages;
@@ -275,7 +284,10 @@ int main(int argc, char** argv) {
     if (!args.empty() && args[0] == "synthetic") return run_synthetic();
     if (args.size() >= 2 && args[0] == "sequence") return run_sequence(args[1], args.size() > 2 ? args[2] : "");
     if (args.size() >= 3 && args[0] == "candidates") return run_candidates(args[1], args[2]);
-    if (args.size() >= 3 && args[0] == "speed") return run_speed(args[1], args[2], args.size() > 3 ? std::stoi(args[3]) : 2);
+    if (args.size() >= 3 && args[0] == "speed")
+      return run_speed(args[1], args[2], args.size() > 3 ? std::stoi(args[3]) : 2,
+                       args.size() > 5 && args[4] == "profile" ? std::stoi(args[5]) : -1,
+                       args.size() > 6 ? std::stoi(args[6]) : 2);
   } catch (const std::exception& e) {
     fmt::print(stderr, "bench_registration: {}\n", e.what());
     return 1;

@@ -14,13 +14,6 @@ namespace polyskel::registration {
 
 namespace {
 
-struct CornerMeasures {
-  /// Per corner: (u.w, |u x w|) of its two edges u, w: the angle is their argument.
-  std::vector<double> cosine;  ///< 3F values u.w
-  std::vector<double> sine;    ///< 3F values |u x w| (twice the triangle area)
-  std::vector<double> area;    ///< 3F mixed-area shares of the corners
-};
-
 /// Mixed-area shares of a triangle's corners (MDSB03, Fig. 4): the Voronoi share
 /// 1/8 (|e_ab|^2 cot c + |e_ac|^2 cot b) when no angle is obtuse, otherwise half the area for
 /// the obtuse corner and a quarter for the others. |u x w| is twice the triangle area at every
@@ -43,28 +36,6 @@ void triangle_measures(const Vec3 (&p)[3], double (&dot)[3], double& double_area
     const double triangle_area = 0.5 * double_area;
     for (int k = 0; k < 3; ++k) area[k] = (dot[k] < 0.0 ? 0.5 : 0.25) * triangle_area;
   }
-}
-
-CornerMeasures corner_measures(const TriMesh& mesh) {
-  CornerMeasures corners;
-  const size_t n_corners = 3 * static_cast<size_t>(mesh.n_faces());
-  corners.cosine.resize(n_corners);
-  corners.sine.resize(n_corners);
-  corners.area.resize(n_corners);
-  tbb::parallel_for(tbb::blocked_range<int>(0, mesh.n_faces(), 2048), [&](const tbb::blocked_range<int>& range) {
-    for (int f = range.begin(); f < range.end(); ++f) {
-      const Vec3 p[3] = {mesh.vertex(mesh.F(f, 0)), mesh.vertex(mesh.F(f, 1)), mesh.vertex(mesh.F(f, 2))};
-      double dot[3], double_area, area[3];
-      triangle_measures(p, dot, double_area, area);
-      for (int k = 0; k < 3; ++k) {
-        const size_t c = 3 * static_cast<size_t>(f) + static_cast<size_t>(k);
-        corners.cosine[c] = dot[k];
-        corners.sine[c] = double_area;
-        corners.area[c] = area[k];
-      }
-    }
-  });
-  return corners;
 }
 
 /// Sum of corner angles as the argument of the product of the complex numbers
@@ -99,31 +70,38 @@ class AngleSum {
 namespace detail {
 
 GaussianCurvature gaussian_curvature(const TriMesh& mesh, const OneRings& rings) {
-  const CornerMeasures corners = corner_measures(mesh);
   const int n = mesh.n_vertices();
+  // Row-major copy of the positions: one cache line per corner instead of three.
+  std::vector<Vec3> position(static_cast<size_t>(n));
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 8192), [&](const tbb::blocked_range<int>& range) {
+    for (int v = range.begin(); v < range.end(); ++v) position[static_cast<size_t>(v)] = mesh.vertex(v);
+  });
+  // One serial pass over the faces in ascending order, each corner's angle and mixed-area share
+  // scattered onto its vertex: every vertex receives its corners in the order of its incident
+  // faces, as a per-vertex gather would, so the sums are deterministic. Computing each
+  // triangle once and storing nothing per corner is what made this pass fast (profile in
+  // docs/registration.md); pose_registration runs the two poses' passes in parallel.
+  std::vector<AngleSum> angles(static_cast<size_t>(n));
   GaussianCurvature result;
   result.curvature.setZero(n);
   result.angle_defect.setZero(n);
   result.area.setZero(n);
-  // Gather per vertex in the fixed order of its incident faces: deterministic sums.
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, 2048), [&](const tbb::blocked_range<int>& range) {
+  for (const auto& t : rings.triangles) {
+    const Vec3 p[3] = {position[static_cast<size_t>(t[0])], position[static_cast<size_t>(t[1])],
+                       position[static_cast<size_t>(t[2])]};
+    double dot[3], double_area, corner_area[3];
+    triangle_measures(p, dot, double_area, corner_area);
+    for (size_t k = 0; k < 3; ++k) {
+      angles[static_cast<size_t>(t[k])].add(dot[k], double_area);
+      result.area(t[k]) += corner_area[k];
+    }
+  }
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 8192), [&](const tbb::blocked_range<int>& range) {
     for (int v = range.begin(); v < range.end(); ++v) {
-      const auto begin = static_cast<size_t>(rings.face_offsets[static_cast<size_t>(v)]);
-      const auto end = static_cast<size_t>(rings.face_offsets[static_cast<size_t>(v) + 1]);
-      if (begin == end) continue;
-      AngleSum angles;
-      double area = 0.0;
-      for (size_t i = begin; i < end; ++i) {
-        const int f = rings.faces[i];
-        const int k = mesh.F(f, 0) == v ? 0 : mesh.F(f, 1) == v ? 1 : 2;
-        const size_t c = 3 * static_cast<size_t>(f) + static_cast<size_t>(k);
-        angles.add(corners.cosine[c], corners.sine[c]);
-        area += corners.area[c];
-      }
-      const double angle_sum = angles.radians();
+      if (rings.face_offsets[static_cast<size_t>(v)] == rings.face_offsets[static_cast<size_t>(v) + 1]) continue;
       const double full_turn = rings.on_border[static_cast<size_t>(v)] ? std::numbers::pi : 2.0 * std::numbers::pi;
-      result.angle_defect(v) = full_turn - angle_sum;
-      result.area(v) = area;
+      result.angle_defect(v) = full_turn - angles[static_cast<size_t>(v)].radians();
+      const double area = result.area(v);
       result.curvature(v) = area > 0.0 ? result.angle_defect(v) / area : 0.0;
     }
   });

@@ -3,6 +3,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
@@ -188,9 +189,13 @@ void fill_stats(PoseRegistrationResult& result, const TriMesh& source, const Tri
     stats.roi_area_fraction = area_of(result.roi, rois.area) / rois.total_area;
     stats.curvature_roi_area_fraction = area_of(result.curvature_roi, rois.area) / rois.total_area;
   }
-  const Eigen::MatrixX3d moved = apply_rigid_motion(result.motion, source.V);
-  stats.rms_all = rms_distance(moved, target.V);
-  stats.rms_roi = result.roi.empty() ? 0.0 : rms_distance(moved, target.V, result.roi);
+  // Residuals without a moved copy of the source (fresh memory is what costs on large poses).
+  const auto squared_residual = [&](int v) { return (result.motion.apply(source.vertex(v)) - target.vertex(v)).squaredNorm(); };
+  double sum_all = 0.0, sum_roi = 0.0;
+  for (int v = 0; v < source.n_vertices(); ++v) sum_all += squared_residual(v);
+  for (int v : result.roi) sum_roi += squared_residual(v);
+  stats.rms_all = source.n_vertices() > 0 ? std::sqrt(sum_all / source.n_vertices()) : 0.0;
+  stats.rms_roi = result.roi.empty() ? 0.0 : std::sqrt(sum_roi / static_cast<double>(result.roi.size()));
 }
 
 }  // namespace
@@ -208,8 +213,10 @@ PoseRegistrationResult register_poses(const TriMesh& source, const TriMesh& targ
 
   Timer timer;
   const auto rings = detail::build_one_rings(source);
-  const auto rois = detail::roi_candidates(rings, detail::gaussian_curvature(source, rings),
-                                           detail::gaussian_curvature(target, rings), options.roi);
+  GaussianCurvature source_curvature, target_curvature;
+  tbb::parallel_invoke([&] { source_curvature = detail::gaussian_curvature(source, rings); },
+                       [&] { target_curvature = detail::gaussian_curvature(target, rings); });
+  const auto rois = detail::roi_candidates(rings, source_curvature, target_curvature, options.roi);
   stats.times.emplace_back("curvature+roi", timer.seconds());
   stats.n_candidates = static_cast<int>(rois.candidates.size());
   stats.n_seeds = rois.n_seeds;

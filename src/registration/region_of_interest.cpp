@@ -3,6 +3,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
@@ -148,8 +149,10 @@ RoiCandidates find_roi_candidates(const TriMesh& source, const TriMesh& target, 
   options.validate();
   check_same_connectivity(source, target);
   const auto rings = detail::build_one_rings(source);
-  return detail::roi_candidates(rings, detail::gaussian_curvature(source, rings),
-                                detail::gaussian_curvature(target, rings), options);
+  GaussianCurvature source_curvature, target_curvature;
+  tbb::parallel_invoke([&] { source_curvature = detail::gaussian_curvature(source, rings); },
+                       [&] { target_curvature = detail::gaussian_curvature(target, rings); });
+  return detail::roi_candidates(rings, source_curvature, target_curvature, options);
 }
 
 }  // namespace polyskel::registration
