@@ -97,10 +97,15 @@ bool setup_triangle(const ProjectedVertex& a, const ProjectedVertex& b0, const P
   return true;
 }
 
+// Where scan_triangle writes: row-major buffers of `width` columns whose first row is image
+// row `row_offset` (0 for whole images, the band's first row for BinnedTriangles).
 struct Targets {
-  RasterBuffers* buffers = nullptr;
-  bool coverage = false, layers = false, depth = false;
+  std::uint8_t* coverage = nullptr;
+  std::uint16_t* layers = nullptr;
+  float* depth = nullptr;
+  std::int32_t* face = nullptr;
   int width = 0;
+  int row_offset = 0;
   std::vector<std::vector<float>>* fragments = nullptr;  // all depths per pixel
 };
 
@@ -115,22 +120,20 @@ void scan_triangle(const SetupTriangle& t, int face, int row_begin, int row_end,
   const std::int64_t ab_dy = (t.b.y - t.a.y) * kOne;
   const std::int64_t px0 = t.x0 * kOne + kHalf;
   const double inv_area = 1.0 / static_cast<double>(t.area2);
-  RasterBuffers& buf = *out.buffers;
   const int width = out.width;
   for (int y = y0; y <= y1; ++y) {
     const std::int64_t py = y * kOne + kHalf;
     std::int64_t w0 = edge(t.b, t.c, px0, py);
     std::int64_t w1 = edge(t.c, t.a, px0, py);
     std::int64_t w2 = edge(t.a, t.b, px0, py);
-    const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+    const std::size_t row = static_cast<std::size_t>(y - out.row_offset) * static_cast<std::size_t>(width);
     for (int x = t.x0; x <= t.x1; ++x, w0 -= bc_dy, w1 -= ca_dy, w2 -= ab_dy) {
       const bool inside = (w0 > 0 || (w0 == 0 && own_bc)) && (w1 > 0 || (w1 == 0 && own_ca)) &&
                           (w2 > 0 || (w2 == 0 && own_ab));
       if (!inside) continue;
       const std::size_t i = row + static_cast<std::size_t>(x);
-      if (out.coverage) buf.coverage.pixels[i] = 1;
-      if (out.layers && buf.layers.pixels[i] < std::numeric_limits<std::uint16_t>::max())
-        ++buf.layers.pixels[i];
+      if (out.coverage) out.coverage[i] = 1;
+      if (out.layers && out.layers[i] < std::numeric_limits<std::uint16_t>::max()) ++out.layers[i];
       if (out.fragments) {
         const double d = (static_cast<double>(w0) * t.a.depth + static_cast<double>(w1) * t.b.depth +
                           static_cast<double>(w2) * t.c.depth) * inv_area;
@@ -140,8 +143,8 @@ void scan_triangle(const SetupTriangle& t, int face, int row_begin, int row_end,
         const double d = (static_cast<double>(w0) * t.a.depth + static_cast<double>(w1) * t.b.depth +
                           static_cast<double>(w2) * t.c.depth) * inv_area;
         const float df = static_cast<float>(d);
-        float& cur = buf.depth.pixels[i];
-        std::int32_t& id = buf.face.pixels[i];
+        float& cur = out.depth[i];
+        std::int32_t& id = out.face[i];
         if (df < cur || (df == cur && face < id)) {
           cur = df;
           id = face;
@@ -162,48 +165,90 @@ void check_inputs(const TriMesh& mesh, const OrthoCamera& camera) {
   }
 }
 
-void rasterize_into(const TriMesh& mesh, const OrthoCamera& camera, const Targets& targets) {
-  const int w = camera.width, h = camera.height;
+}  // namespace
 
-  const std::vector<ProjectedVertex> pv = project_vertices(mesh, camera);
-  const int n_faces = mesh.n_faces();
-  std::vector<SetupTriangle> tris(static_cast<std::size_t>(n_faces));
-  std::vector<std::uint8_t> valid(static_cast<std::size_t>(n_faces), 0);
-  tbb::parallel_for(tbb::blocked_range<int>(0, n_faces, 2048), [&](const auto& range) {
-    for (int f = range.begin(); f < range.end(); ++f) {
-      const auto& F = mesh.F;
-      valid[static_cast<std::size_t>(f)] = setup_triangle(
-          pv[static_cast<std::size_t>(F(f, 0))], pv[static_cast<std::size_t>(F(f, 1))],
-          pv[static_cast<std::size_t>(F(f, 2))], w, h, tris[static_cast<std::size_t>(f)]);
-    }
-  });
+// Triangles set up and binned into bands of kBandRows rows (CSR, face order kept in each band).
+struct BinnedTriangles::Impl {
+  int width = 0, height = 0;
+  std::vector<SetupTriangle> tris;
+  std::vector<int> start;  // band b lists faces list[start[b] .. start[b+1])
+  std::vector<int> list;
 
-  // Bin triangles into row bands (CSR, face order kept inside each band).
-  const int n_bands = (h + kBandRows - 1) / kBandRows;
-  std::vector<int> start(static_cast<std::size_t>(n_bands) + 1, 0);
-  for (int f = 0; f < n_faces; ++f) {
-    if (!valid[static_cast<std::size_t>(f)]) continue;
-    const auto& t = tris[static_cast<std::size_t>(f)];
-    for (int b = t.y0 / kBandRows; b <= t.y1 / kBandRows; ++b) ++start[static_cast<std::size_t>(b) + 1];
-  }
-  for (int b = 0; b < n_bands; ++b) start[static_cast<std::size_t>(b) + 1] += start[static_cast<std::size_t>(b)];
-  std::vector<int> list(static_cast<std::size_t>(start.back()));
-  std::vector<int> fill(start.begin(), start.end() - 1);
-  for (int f = 0; f < n_faces; ++f) {
-    if (!valid[static_cast<std::size_t>(f)]) continue;
-    const auto& t = tris[static_cast<std::size_t>(f)];
-    for (int b = t.y0 / kBandRows; b <= t.y1 / kBandRows; ++b)
-      list[static_cast<std::size_t>(fill[static_cast<std::size_t>(b)]++)] = f;
-  }
-  tbb::parallel_for(tbb::blocked_range<int>(0, n_bands, 1), [&](const auto& range) {
-    for (int b = range.begin(); b < range.end(); ++b) {
-      const int r0 = b * kBandRows, r1 = std::min(h, r0 + kBandRows);
-      for (int k = start[static_cast<std::size_t>(b)]; k < start[static_cast<std::size_t>(b) + 1]; ++k) {
-        const int f = list[static_cast<std::size_t>(k)];
-        scan_triangle(tris[static_cast<std::size_t>(f)], f, r0, r1, targets);
+  Impl(const TriMesh& mesh, const OrthoCamera& camera) : width(camera.width), height(camera.height) {
+    const std::vector<ProjectedVertex> pv = project_vertices(mesh, camera);
+    const int n_faces = mesh.n_faces();
+    tris.resize(static_cast<std::size_t>(n_faces));
+    std::vector<std::uint8_t> valid(static_cast<std::size_t>(n_faces), 0);
+    tbb::parallel_for(tbb::blocked_range<int>(0, n_faces, 2048), [&](const auto& range) {
+      for (int f = range.begin(); f < range.end(); ++f) {
+        const auto& F = mesh.F;
+        valid[static_cast<std::size_t>(f)] = setup_triangle(
+            pv[static_cast<std::size_t>(F(f, 0))], pv[static_cast<std::size_t>(F(f, 1))],
+            pv[static_cast<std::size_t>(F(f, 2))], width, height, tris[static_cast<std::size_t>(f)]);
       }
+    });
+    const int n_bands = (height + kBandRows - 1) / kBandRows;
+    start.assign(static_cast<std::size_t>(n_bands) + 1, 0);
+    for (int f = 0; f < n_faces; ++f) {
+      if (!valid[static_cast<std::size_t>(f)]) continue;
+      const auto& t = tris[static_cast<std::size_t>(f)];
+      for (int b = t.y0 / kBandRows; b <= t.y1 / kBandRows; ++b) ++start[static_cast<std::size_t>(b) + 1];
     }
-  });
+    for (int b = 0; b < n_bands; ++b) start[static_cast<std::size_t>(b) + 1] += start[static_cast<std::size_t>(b)];
+    list.resize(static_cast<std::size_t>(start.back()));
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int f = 0; f < n_faces; ++f) {
+      if (!valid[static_cast<std::size_t>(f)]) continue;
+      const auto& t = tris[static_cast<std::size_t>(f)];
+      for (int b = t.y0 / kBandRows; b <= t.y1 / kBandRows; ++b)
+        list[static_cast<std::size_t>(fill[static_cast<std::size_t>(b)]++)] = f;
+    }
+  }
+
+  [[nodiscard]] int n_bands() const { return static_cast<int>(start.size()) - 1; }
+
+  // Rows [row_begin, row_end) of band b, in face order.
+  void scan_band(int b, int row_begin, int row_end, const Targets& targets) const {
+    const int r0 = std::max(row_begin, b * kBandRows), r1 = std::min({row_end, height, (b + 1) * kBandRows});
+    if (r0 >= r1) return;
+    for (int k = start[static_cast<std::size_t>(b)]; k < start[static_cast<std::size_t>(b) + 1]; ++k) {
+      const int f = list[static_cast<std::size_t>(k)];
+      scan_triangle(tris[static_cast<std::size_t>(f)], f, r0, r1, targets);
+    }
+  }
+
+  // Whole image, bands in parallel.
+  void scan_all(const Targets& targets) const {
+    tbb::parallel_for(tbb::blocked_range<int>(0, n_bands(), 1), [&](const auto& range) {
+      for (int b = range.begin(); b < range.end(); ++b) scan_band(b, 0, height, targets);
+    });
+  }
+};
+
+BinnedTriangles::BinnedTriangles(const TriMesh& mesh, const OrthoCamera& camera) {
+  check_inputs(mesh, camera);
+  impl_ = std::make_shared<const Impl>(mesh, camera);
+}
+
+int BinnedTriangles::width() const { return impl_->width; }
+int BinnedTriangles::height() const { return impl_->height; }
+
+void BinnedTriangles::depth_rows(int row_begin, int row_end, float* depth, std::int32_t* face) const {
+  row_begin = std::max(row_begin, 0);
+  row_end = std::min(row_end, impl_->height);
+  if (row_begin >= row_end) return;
+  Targets targets;
+  targets.depth = depth;
+  targets.face = face;
+  targets.width = impl_->width;
+  targets.row_offset = row_begin;
+  for (int b = row_begin / kBandRows; b <= (row_end - 1) / kBandRows; ++b) impl_->scan_band(b, row_begin, row_end, targets);
+}
+
+namespace {
+
+void rasterize_into(const TriMesh& mesh, const OrthoCamera& camera, const Targets& targets) {
+  BinnedTriangles::Impl(mesh, camera).scan_all(targets);
 }
 
 }  // namespace
@@ -212,12 +257,21 @@ RasterBuffers rasterize(const TriMesh& mesh, const OrthoCamera& camera, const Ra
   check_inputs(mesh, camera);
   const int w = camera.width, h = camera.height;
   RasterBuffers buffers;
-  Targets targets{&buffers, options.coverage, options.layer_count, options.depth, w, nullptr};
-  if (options.coverage) buffers.coverage = MaskImage(w, h, 0);
-  if (options.layer_count) buffers.layers = LayerImage(w, h, 0);
+  Targets targets;
+  targets.width = w;
+  if (options.coverage) {
+    buffers.coverage = MaskImage(w, h, 0);
+    targets.coverage = buffers.coverage.pixels.data();
+  }
+  if (options.layer_count) {
+    buffers.layers = LayerImage(w, h, 0);
+    targets.layers = buffers.layers.pixels.data();
+  }
   if (options.depth) {
     buffers.depth = FloatImage(w, h, std::numeric_limits<float>::infinity());
     buffers.face = IndexImage(w, h, -1);
+    targets.depth = buffers.depth.pixels.data();
+    targets.face = buffers.face.pixels.data();
   }
   if (mesh.n_faces() == 0 || !(options.coverage || options.layer_count || options.depth)) return buffers;
   rasterize_into(mesh, camera, targets);
@@ -227,8 +281,9 @@ RasterBuffers rasterize(const TriMesh& mesh, const OrthoCamera& camera, const Ra
 std::vector<std::vector<float>> render_depth_layers(const TriMesh& mesh, const OrthoCamera& camera) {
   check_inputs(mesh, camera);
   std::vector<std::vector<float>> fragments(static_cast<std::size_t>(camera.width) * camera.height);
-  RasterBuffers unused;
-  Targets targets{&unused, false, false, false, camera.width, &fragments};
+  Targets targets;
+  targets.width = camera.width;
+  targets.fragments = &fragments;
   if (mesh.n_faces() > 0) rasterize_into(mesh, camera, targets);
   // Each pixel's list was filled by one band in face order; sorting makes it order-free anyway.
   tbb::parallel_for(std::size_t{0}, fragments.size(),

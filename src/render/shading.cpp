@@ -2,6 +2,7 @@
 #include "polyskel/render/shading.h"
 
 #include <fmt/format.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Eigenvalues>
@@ -41,15 +42,50 @@ Rgb8 mix(Rgb8 a, Rgb8 b, double t) {
   return out;
 }
 
+// Rows [row0, row0 + rows) of the (supersampled) frame: one band and its halo rows.
 struct Frame {
-  int width = 0, height = 0;
+  int width = 0, height = 0;  // of the whole frame
+  int row0 = 0, rows = 0;     // rows held here
   std::vector<Rgb8> color;
   std::vector<float> depth;
   std::vector<std::int64_t> region;
   std::vector<std::uint8_t> coincident;
+  // Scratch of one mesh's raster over the held rows, and of the outline pass.
+  std::vector<float> mesh_depth;
+  std::vector<std::int32_t> mesh_face;
+  std::vector<std::uint8_t> mark;
+  std::vector<Rgb8> behind;
+
+  [[nodiscard]] bool holds(int x, int y) const { return x >= 0 && x < width && y >= row0 && y < row0 + rows; }
   [[nodiscard]] std::size_t index(int x, int y) const {
-    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
+    return static_cast<std::size_t>(y - row0) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x);
   }
+  void reset(int first_row, int n_rows, Rgb8 background) {
+    row0 = first_row;
+    rows = n_rows;
+    const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(n_rows);
+    color.assign(n, background);
+    depth.assign(n, std::numeric_limits<float>::infinity());
+    region.assign(n, -1);
+    coincident.assign(n, 0);
+  }
+  // The faces of `raster` over the held rows into mesh_depth / mesh_face.
+  void rasterize(const BinnedTriangles& raster) {
+    const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(rows);
+    mesh_depth.assign(n, std::numeric_limits<float>::infinity());
+    mesh_face.assign(n, -1);
+    raster.depth_rows(row0, row0 + rows, mesh_depth.data(), mesh_face.data());
+  }
+  // Face of the last rasterized mesh at (x, y); -1 outside the held rows or the frame.
+  [[nodiscard]] std::int32_t mesh_face_at(int x, int y) const { return holds(x, y) ? mesh_face[index(x, y)] : -1; }
+};
+
+// A mesh layer ready to draw in bands: its binned triangles and face normals.
+struct PreparedMesh {
+  const MeshLayer* layer = nullptr;
+  int index = 0;
+  BinnedTriangles raster;
+  std::vector<Eigen::Vector3f> normals;
 };
 
 void check_layer(const MeshLayer& layer, std::size_t k) {
@@ -82,64 +118,56 @@ inline double lambert(const Eigen::Vector3f& n, const Eigen::Vector3f& l, double
   return ambient + (1.0 - ambient) * std::abs(static_cast<double>(n.dot(l)));
 }
 
-void draw_opaque_mesh(const MeshLayer& layer, int k, const OrthoCamera& camera, const Eigen::Vector3f& light,
-                      const ShadingOptions& options, std::optional<float> tolerance, Frame& frame) {
-  RasterOptions ro;
-  ro.coverage = false;
-  ro.depth = true;
-  const RasterBuffers rb = rasterize(layer.mesh, camera, ro);
-  const std::vector<Eigen::Vector3f> normals = face_normals(layer.mesh);
-  tbb::parallel_for(tbb::blocked_range<int>(0, frame.height, 8), [&](const auto& rows) {
-    for (int y = rows.begin(); y < rows.end(); ++y)
-      for (int x = 0; x < frame.width; ++x) {
-        const std::size_t i = frame.index(x, y);
-        const int f = rb.face.pixels[i];
-        if (f < 0) continue;
-        const float d = rb.depth.pixels[i];
-        const std::int64_t old_region = frame.region[i];
-        const bool other_mesh = old_region != kBackground && (old_region >> 56) == 0;
-        if (tolerance && other_mesh && std::abs(d - frame.depth[i]) <= *tolerance) frame.coincident[i] = 1;
-        if (!(d < frame.depth[i])) continue;
-        const auto fs = static_cast<std::size_t>(f);
-        const Rgb8 base = layer.face_colors.empty() ? layer.color : layer.face_colors[fs];
-        frame.depth[i] = d;
-        frame.color[i] = scale_color(base, lambert(normals[fs], light, options.ambient));
-        frame.region[i] = region_id(0, k, layer.face_groups.empty() ? 0 : layer.face_groups[fs]);
-      }
-  });
+void draw_opaque_mesh(const PreparedMesh& mesh, const Eigen::Vector3f& light, const ShadingOptions& options,
+                      std::optional<float> tolerance, Frame& frame) {
+  const MeshLayer& layer = *mesh.layer;
+  frame.rasterize(mesh.raster);
+  for (int y = frame.row0; y < frame.row0 + frame.rows; ++y)
+    for (int x = 0; x < frame.width; ++x) {
+      const std::size_t i = frame.index(x, y);
+      const int f = frame.mesh_face[i];
+      if (f < 0) continue;
+      const float d = frame.mesh_depth[i];
+      const std::int64_t old_region = frame.region[i];
+      const bool other_mesh = old_region != kBackground && (old_region >> 56) == 0;
+      if (tolerance && other_mesh && std::abs(d - frame.depth[i]) <= *tolerance) frame.coincident[i] = 1;
+      if (!(d < frame.depth[i])) continue;
+      const auto fs = static_cast<std::size_t>(f);
+      const Rgb8 base = layer.face_colors.empty() ? layer.color : layer.face_colors[fs];
+      frame.depth[i] = d;
+      frame.color[i] = scale_color(base, lambert(mesh.normals[fs], light, options.ambient));
+      frame.region[i] = region_id(0, mesh.index, layer.face_groups.empty() ? 0 : layer.face_groups[fs]);
+    }
 }
 
-void draw_translucent_mesh(const MeshLayer& layer, const OrthoCamera& camera, const Eigen::Vector3f& light,
-                           const ShadingOptions& options, int outline_step, Frame& frame) {
-  RasterOptions ro;
-  ro.coverage = false;
-  ro.depth = true;
-  const RasterBuffers rb = rasterize(layer.mesh, camera, ro);
-  const std::vector<Eigen::Vector3f> normals = face_normals(layer.mesh);
-  const std::vector<Rgb8> behind = frame.color;
-  tbb::parallel_for(tbb::blocked_range<int>(0, frame.height, 8), [&](const auto& rows) {
-    for (int y = rows.begin(); y < rows.end(); ++y)
-      for (int x = 0; x < frame.width; ++x) {
-        const std::size_t i = frame.index(x, y);
-        const int f = rb.face.pixels[i];
-        if (f < 0 || !(rb.depth.pixels[i] < frame.depth[i])) continue;
-        const auto fs = static_cast<std::size_t>(f);
-        const Rgb8 base = layer.face_colors.empty() ? layer.color : layer.face_colors[fs];
-        Rgb8 shaded = scale_color(base, lambert(normals[fs], light, options.ambient));
-        double alpha = layer.opacity;
-        if (options.outlines) {
-          // The translucent shape's own silhouette, so it still reads over the background.
-          const int s = outline_step;
-          const bool edge = rb.face.at_or(x + s, y, -1) < 0 || rb.face.at_or(x - s, y, -1) < 0 ||
-                            rb.face.at_or(x, y + s, -1) < 0 || rb.face.at_or(x, y - s, -1) < 0;
-          if (edge) {
-            shaded = scale_color(shaded, options.outline_darkening);
-            alpha = std::max(alpha, 0.7);
-          }
+// Blends the translucent mesh over rows [y0, y1) (inside the held rows; the halo rows around
+// them are read for the mesh's own silhouette).
+void draw_translucent_mesh(const PreparedMesh& mesh, const Eigen::Vector3f& light, const ShadingOptions& options,
+                           int outline_step, int y0, int y1, Frame& frame) {
+  const MeshLayer& layer = *mesh.layer;
+  frame.rasterize(mesh.raster);
+  frame.behind = frame.color;
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < frame.width; ++x) {
+      const std::size_t i = frame.index(x, y);
+      const int f = frame.mesh_face[i];
+      if (f < 0 || !(frame.mesh_depth[i] < frame.depth[i])) continue;
+      const auto fs = static_cast<std::size_t>(f);
+      const Rgb8 base = layer.face_colors.empty() ? layer.color : layer.face_colors[fs];
+      Rgb8 shaded = scale_color(base, lambert(mesh.normals[fs], light, options.ambient));
+      double alpha = layer.opacity;
+      if (options.outlines) {
+        // The translucent shape's own silhouette, so it still reads over the background.
+        const int s = outline_step;
+        const bool edge = frame.mesh_face_at(x + s, y) < 0 || frame.mesh_face_at(x - s, y) < 0 ||
+                          frame.mesh_face_at(x, y + s) < 0 || frame.mesh_face_at(x, y - s) < 0;
+        if (edge) {
+          shaded = scale_color(shaded, options.outline_darkening);
+          alpha = std::max(alpha, 0.7);
         }
-        frame.color[i] = mix(behind[i], shaded, alpha);
       }
-  });
+      frame.color[i] = mix(frame.behind[i], shaded, alpha);
+    }
 }
 
 void draw_skeleton(const SkeletonLayer& layer, int k, const OrthoCamera& camera, const Eigen::Vector3f& light_cam,
@@ -154,7 +182,7 @@ void draw_skeleton(const SkeletonLayer& layer, int k, const OrthoCamera& camera,
   }
   const double ps = camera.pixel_size;
   const auto write = [&](int x, int y, double d, Rgb8 c, std::int64_t region) {
-    if (!(x >= 0 && y >= 0 && x < frame.width && y < frame.height)) return;
+    if (!frame.holds(x, y)) return;
     const std::size_t i = frame.index(x, y);
     const auto df = static_cast<float>(d);
     if (df < frame.depth[i]) {
@@ -176,8 +204,8 @@ void draw_skeleton(const SkeletonLayer& layer, int k, const OrthoCamera& camera,
               x1 = static_cast<int>(std::ceil(std::max(a.x(), b.x()) + hw));
     const int y0 = static_cast<int>(std::floor(std::min(a.y(), b.y()) - hw)),
               y1 = static_cast<int>(std::ceil(std::max(a.y(), b.y()) + hw));
-    if (x1 < 0 || y1 < 0 || x0 >= frame.width || y0 >= frame.height) continue;
-    for (int y = std::max(0, y0); y <= std::min(frame.height - 1, y1); ++y)
+    if (x1 < 0 || y1 < frame.row0 || x0 >= frame.width || y0 >= frame.row0 + frame.rows) continue;
+    for (int y = std::max(frame.row0, y0); y <= std::min(frame.row0 + frame.rows - 1, y1); ++y)
       for (int x = std::max(0, x0); x <= std::min(frame.width - 1, x1); ++x) {
         const Eigen::Vector2d p(x + 0.5, y + 0.5);
         const double t = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
@@ -192,7 +220,9 @@ void draw_skeleton(const SkeletonLayer& layer, int k, const OrthoCamera& camera,
     const double r = layer.radius.size() == n ? layer.radius(v) : 0.0;
     const double rad = std::max(layer.min_node_px * pixel_scale, r > 0.0 ? layer.node_scale * r / ps : 0.0);
     const Eigen::Vector2d c = uv[static_cast<std::size_t>(v)];
-    for (int y = static_cast<int>(std::floor(c.y() - rad)); y <= static_cast<int>(std::ceil(c.y() + rad)); ++y)
+    if (c.y() + rad < frame.row0 - 1 || c.y() - rad > frame.row0 + frame.rows + 1) continue;
+    for (int y = std::max(frame.row0, static_cast<int>(std::floor(c.y() - rad)));
+         y <= std::min(frame.row0 + frame.rows - 1, static_cast<int>(std::ceil(c.y() + rad))); ++y)
       for (int x = static_cast<int>(std::floor(c.x() - rad)); x <= static_cast<int>(std::ceil(c.x() + rad)); ++x) {
         const double dx = (x + 0.5 - c.x()) / rad, dy = (y + 0.5 - c.y()) / rad;
         const double q = dx * dx + dy * dy;
@@ -206,32 +236,31 @@ void draw_skeleton(const SkeletonLayer& layer, int k, const OrthoCamera& camera,
   }
 }
 
-void draw_outlines(const ShadingOptions& options, float jump, int step, Frame& frame) {
-  std::vector<std::uint8_t> mark(frame.color.size(), 0);
-  tbb::parallel_for(tbb::blocked_range<int>(0, frame.height, 8), [&](const auto& rows) {
-    for (int y = rows.begin(); y < rows.end(); ++y)
-      for (int x = 0; x < frame.width; ++x) {
-        const std::size_t i = frame.index(x, y);
-        const std::int64_t r = frame.region[i];
-        if (r == kBackground) continue;
-        const float d = frame.depth[i];
-        const int nx[4] = {x + step, x - step, x, x};
-        const int ny[4] = {y, y, y + step, y - step};
-        for (int k = 0; k < 4; ++k) {
-          if (nx[k] < 0 || ny[k] < 0 || nx[k] >= frame.width || ny[k] >= frame.height) continue;
-          const std::size_t j = frame.index(nx[k], ny[k]);
-          const std::int64_t rn = frame.region[j];
-          // Silhouette: the foreground side. Depth jump: the nearer side. Group change at
-          // similar depth: the side with the larger id (one line, not two).
-          if (rn == kBackground || frame.depth[j] - d > jump || (rn != r && r > rn && std::abs(frame.depth[j] - d) <= jump)) {
-            mark[i] = 1;
-            break;
-          }
+// Outlines of rows [y0, y1) (inside the held rows; neighbours up to `step` rows away are read).
+void draw_outlines(const ShadingOptions& options, float jump, int step, int y0, int y1, Frame& frame) {
+  frame.mark.assign(frame.color.size(), 0);
+  for (int y = y0; y < y1; ++y)
+    for (int x = 0; x < frame.width; ++x) {
+      const std::size_t i = frame.index(x, y);
+      const std::int64_t r = frame.region[i];
+      if (r == kBackground) continue;
+      const float d = frame.depth[i];
+      const int nx[4] = {x + step, x - step, x, x};
+      const int ny[4] = {y, y, y + step, y - step};
+      for (int k = 0; k < 4; ++k) {
+        if (nx[k] < 0 || ny[k] < 0 || nx[k] >= frame.width || ny[k] >= frame.height) continue;
+        const std::size_t j = frame.index(nx[k], ny[k]);
+        const std::int64_t rn = frame.region[j];
+        // Silhouette: the foreground side. Depth jump: the nearer side. Group change at
+        // similar depth: the side with the larger id (one line, not two).
+        if (rn == kBackground || frame.depth[j] - d > jump || (rn != r && r > rn && std::abs(frame.depth[j] - d) <= jump)) {
+          frame.mark[i] = 1;
+          break;
         }
       }
-  });
-  for (std::size_t i = 0; i < mark.size(); ++i)
-    if (mark[i]) frame.color[i] = scale_color(frame.color[i], options.outline_darkening);
+    }
+  for (std::size_t i = 0; i < frame.mark.size(); ++i)
+    if (frame.mark[i]) frame.color[i] = scale_color(frame.color[i], options.outline_darkening);
 }
 
 }  // namespace
@@ -281,60 +310,71 @@ RgbImage render_scene(const Scene& scene, const OrthoCamera& camera, const Shadi
   cam.height = camera.height * s;
   cam.pixel_size = camera.pixel_size / s;
 
-  Frame frame;
-  frame.width = cam.width;
-  frame.height = cam.height;
-  const std::size_t n_pixels = static_cast<std::size_t>(cam.width) * static_cast<std::size_t>(cam.height);
-  frame.color.assign(n_pixels, options.background);
-  frame.depth.assign(n_pixels, kInf);
-  frame.region.assign(n_pixels, kBackground);
-  frame.coincident.assign(n_pixels, 0);
-
   const Eigen::Vector3f light_cam = Eigen::Vector3f(-0.35f, 0.45f, 1.0f).normalized();
   const Eigen::Vector3f light = cam.rotation.cast<float>().transpose() * light_cam;
   const bool any = !scene.meshes.empty() || !scene.skeletons.empty();
   const double diagonal = any ? std::max(scene_bounds(scene).diagonal(), 1e-300) : 1.0;
   std::optional<float> tolerance;
   if (scene.coincident_tolerance) tolerance = static_cast<float>(*scene.coincident_tolerance);
+  const float outline_jump = static_cast<float>(options.outline_depth_rel * diagonal);
 
+  std::vector<PreparedMesh> meshes;
   for (std::size_t k = 0; k < scene.meshes.size(); ++k)
-    if (scene.meshes[k].opacity >= 1.0)
-      draw_opaque_mesh(scene.meshes[k], static_cast<int>(k), cam, light, options, tolerance, frame);
-  if (tolerance) {
-    for (std::size_t i = 0; i < n_pixels; ++i)
-      if (frame.coincident[i]) {
-        // Keep the shading of the nearest surface, replace its hue.
-        const Rgb8 c = frame.color[i];
-        const double lum = (0.3 * c[0] + 0.59 * c[1] + 0.11 * c[2]) / 255.0;
-        frame.color[i] = scale_color(scene.coincident_color, std::min(1.0, 1.25 * lum / 0.75));
-        frame.region[i] = region_id(0, 255, 0);
-      }
-  }
-  for (std::size_t k = 0; k < scene.skeletons.size(); ++k)
-    draw_skeleton(scene.skeletons[k], static_cast<int>(k), cam, light_cam, options, s, frame);
-  if (options.outlines) draw_outlines(options, static_cast<float>(options.outline_depth_rel * diagonal), s, frame);
-  for (const auto& layer : scene.meshes)
-    if (layer.opacity < 1.0) draw_translucent_mesh(layer, cam, light, options, s, frame);
+    meshes.push_back({&scene.meshes[k], static_cast<int>(k), BinnedTriangles(scene.meshes[k].mesh, cam),
+                      face_normals(scene.meshes[k].mesh)});
 
+  // The supersampled frame is drawn in bands of kBandRows output rows (plus `s` halo rows on
+  // each side, read by the outline passes), each band from its own small buffers, and averaged
+  // down at once: a whole 2048 x 2048 frame would be ~100 MB of fresh buffers, whose page
+  // faults and memory traffic cost more than the drawing (profile in docs/render.md). Every
+  // pixel gets the same value as with one whole frame, whatever the band or thread count.
+  constexpr int kBandRows = 16;
+  const int n_bands = (camera.height + kBandRows - 1) / kBandRows;
   RgbImage image(camera.width, camera.height, options.background);
-  if (s == 1) {
-    image.pixels = std::move(frame.color);
-    return image;
-  }
-  const int area = s * s;
-  tbb::parallel_for(tbb::blocked_range<int>(0, camera.height, 8), [&](const auto& rows) {
-    for (int y = rows.begin(); y < rows.end(); ++y)
-      for (int x = 0; x < camera.width; ++x) {
-        int sum[3] = {0, 0, 0};
-        for (int sy = 0; sy < s; ++sy)
-          for (int sx = 0; sx < s; ++sx) {
-            const Rgb8& c = frame.color[frame.index(x * s + sx, y * s + sy)];
-            for (int ch = 0; ch < 3; ++ch) sum[ch] += c[static_cast<std::size_t>(ch)];
+  tbb::enumerable_thread_specific<Frame> frames([&] {
+    Frame f;
+    f.width = cam.width;
+    f.height = cam.height;
+    return f;
+  });
+  tbb::parallel_for(tbb::blocked_range<int>(0, n_bands, 1), [&](const auto& range) {
+    Frame& frame = frames.local();
+    for (int band = range.begin(); band < range.end(); ++band) {
+      const int y0 = band * kBandRows * s, y1 = std::min(cam.height, (band + 1) * kBandRows * s);
+      const int first = std::max(0, y0 - s), last = std::min(cam.height, y1 + s);
+      frame.reset(first, last - first, options.background);
+      for (const auto& mesh : meshes)
+        if (mesh.layer->opacity >= 1.0) draw_opaque_mesh(mesh, light, options, tolerance, frame);
+      if (tolerance) {
+        for (std::size_t i = 0; i < frame.color.size(); ++i)
+          if (frame.coincident[i]) {
+            // Keep the shading of the nearest surface, replace its hue.
+            const Rgb8 c = frame.color[i];
+            const double lum = (0.3 * c[0] + 0.59 * c[1] + 0.11 * c[2]) / 255.0;
+            frame.color[i] = scale_color(scene.coincident_color, std::min(1.0, 1.25 * lum / 0.75));
+            frame.region[i] = region_id(0, 255, 0);
           }
-        image(x, y) = Rgb8{static_cast<std::uint8_t>((sum[0] + area / 2) / area),
-                           static_cast<std::uint8_t>((sum[1] + area / 2) / area),
-                           static_cast<std::uint8_t>((sum[2] + area / 2) / area)};
       }
+      for (std::size_t k = 0; k < scene.skeletons.size(); ++k)
+        draw_skeleton(scene.skeletons[k], static_cast<int>(k), cam, light_cam, options, s, frame);
+      if (options.outlines) draw_outlines(options, outline_jump, s, y0, y1, frame);
+      for (const auto& mesh : meshes)
+        if (mesh.layer->opacity < 1.0) draw_translucent_mesh(mesh, light, options, s, y0, y1, frame);
+      // Average the s x s samples of every output pixel of the band.
+      const int area = s * s;
+      for (int y = y0 / s; y < y1 / s; ++y)
+        for (int x = 0; x < camera.width; ++x) {
+          int sum[3] = {0, 0, 0};
+          for (int sy = 0; sy < s; ++sy)
+            for (int sx = 0; sx < s; ++sx) {
+              const Rgb8& c = frame.color[frame.index(x * s + sx, y * s + sy)];
+              for (int ch = 0; ch < 3; ++ch) sum[ch] += c[static_cast<std::size_t>(ch)];
+            }
+          image(x, y) = Rgb8{static_cast<std::uint8_t>((sum[0] + area / 2) / area),
+                             static_cast<std::uint8_t>((sum[1] + area / 2) / area),
+                             static_cast<std::uint8_t>((sum[2] + area / 2) / area)};
+        }
+    }
   });
   return image;
 }

@@ -20,6 +20,8 @@
 /// order-independent (OR, +1, depth minimum with ties to the lowest face index), so the output
 /// does not depend on the number of threads.
 
+#include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "polyskel/core/types.h"
@@ -48,6 +50,28 @@ struct RasterBuffers {
 /// camera has a non-positive size.
 RasterBuffers rasterize(const TriMesh& mesh, const OrthoCamera& camera,
                         const RasterOptions& options = {});
+
+/// The faces of a mesh projected, set up and binned by image rows once, so that any band of
+/// rows can then be rasterized on its own (render_scene draws supersampled pictures band by
+/// band, so that its buffers stay small). Same sampling and fill rule as rasterize(); a band
+/// gets exactly the depths and faces of those rows of rasterize()'s buffers. Cheap to copy.
+class BinnedTriangles {
+ public:
+  /// @throws InvalidInputError as rasterize() does.
+  BinnedTriangles(const TriMesh& mesh, const OrthoCamera& camera);
+  [[nodiscard]] int width() const;
+  [[nodiscard]] int height() const;
+  /// Nearest depth and face index of rows [row_begin, row_end) (clipped to the image) into
+  /// row-major buffers of width() columns whose first row is row_begin, which the caller has
+  /// filled with +inf and -1 (or the values of meshes drawn before). Serial; bands are
+  /// independent, so callers parallelise over them.
+  void depth_rows(int row_begin, int row_end, float* depth, std::int32_t* face) const;
+
+  struct Impl;
+
+ private:
+  std::shared_ptr<const Impl> impl_;
+};
 
 /// Binary silhouette of the triangles (any triangle set: open, non-manifold, soups).
 MaskImage render_silhouette(const TriMesh& mesh, const OrthoCamera& camera);
