@@ -45,7 +45,7 @@ function frame(object) {
   controls.update();
 }
 
-function addLayerToggle(node, visible) {
+function addLayerToggle(node, visible, info) {
   const label = document.createElement('label');
   const box = document.createElement('input');
   box.type = 'checkbox';
@@ -56,7 +56,21 @@ function addLayerToggle(node, visible) {
   const name = node.userData.layer || node.name;
   label.appendChild(document.createTextNode(' ' + name));
   label.dataset.layer = name;
-  document.getElementById('layers').appendChild(label);
+  const layers = document.getElementById('layers');
+  layers.appendChild(label);
+  // The layer's own numbers (sizes, hex quality, skeleton radii), also without a report.json.
+  if (info && Object.keys(info).length) {
+    const table = document.createElement('table');
+    table.className = 'layer-info';
+    for (const [key, value] of Object.entries(info)) {
+      const tr = table.insertRow();
+      tr.insertCell().textContent = key;
+      const td = tr.insertCell();
+      td.textContent = formatValue(value);
+      if (typeof value === 'number') td.className = 'num';
+    }
+    layers.appendChild(table);
+  }
 }
 
 function formatValue(v) {
@@ -98,15 +112,41 @@ function showReports(reports) {
   }
 }
 
+// Skeleton nodes as spheres of node_scale x their maximal-ball radius (the glTF POINTS
+// primitive carries the radii in _RADIUS, the node's extras the scale), as in the pictures;
+// nodes of unknown radius, and tiny ones, get min_radius so that they stay visible.
+function nodeSpheres(points, scale, minRadius) {
+  const position = points.geometry.getAttribute('position');
+  const radius = points.geometry.getAttribute('_radius');
+  const spheres = new THREE.InstancedMesh(new THREE.SphereGeometry(1, 16, 12),
+    new THREE.MeshStandardMaterial({ color: points.material.color, roughness: 0.6, metalness: 0.0 }), position.count);
+  const m = new THREE.Matrix4(), p = new THREE.Vector3(), q = new THREE.Quaternion(), s = new THREE.Vector3();
+  for (let i = 0; i < position.count; i++) {
+    const r = Math.max(minRadius, radius ? scale * radius.getX(i) : 0);
+    spheres.setMatrixAt(i, m.compose(p.fromBufferAttribute(position, i), q, s.set(r, r, r)));
+  }
+  spheres.name = 'nodes';
+  return spheres;
+}
+
 function decorate(gltf) {
+  const size = new THREE.Box3().setFromObject(gltf.scene).getSize(new THREE.Vector3()).length();
+  const replaced = [];
   gltf.scene.traverse((o) => {
     if (o.isPoints) {
-      o.material.size = 6;
-      o.material.sizeAttenuation = false;
+      let scale = 0.15, layer = o;
+      while (layer && layer.userData.node_scale === undefined) layer = layer.parent;
+      if (layer) scale = layer.userData.node_scale;
+      replaced.push([o, nodeSpheres(o, scale, 0.002 * size)]);
     }
     if (o.isLineSegments) o.renderOrder = 2;
     if (o.isMesh && o.material.transparent) o.material.depthWrite = false;
   });
+  for (const [points, spheres] of replaced) {
+    points.parent.add(spheres);
+    points.visible = false;
+  }
+  return replaced.length;
 }
 
 async function main() {
@@ -119,13 +159,18 @@ async function main() {
     return;
   }
   const gltf = await new GLTFLoader().loadAsync('scene.glb');
-  decorate(gltf);
+  const skeletons = decorate(gltf);
   scene.add(gltf.scene);
   const hidden = new Set(results.hidden || []);
-  for (const node of gltf.scene.children) addLayerToggle(node, !hidden.has(node.userData.layer || node.name));
+  const info = results.layer_info || {};
+  for (const node of gltf.scene.children) {
+    const name = node.userData.layer || node.name;
+    addLayerToggle(node, !hidden.has(name), info[name]);
+  }
   frame(gltf.scene);
   status.textContent = `${gltf.scene.children.length} layers loaded`;
   status.dataset.state = 'loaded';
+  status.dataset.skeletons = String(skeletons);
 }
 
 renderer.setAnimationLoop(() => renderer.render(scene, camera));

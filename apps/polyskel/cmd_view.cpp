@@ -17,6 +17,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -54,19 +55,59 @@ std::string lower_extension(const fs::path& p) {
 struct FolderResults {
   render::Scene scene;
   std::vector<std::string> hidden;  // layers shown unchecked at start
+  nlohmann::json layer_info = nlohmann::json::object();  // per layer: its numbers (sizes, quality)
   nlohmann::json reports = nlohmann::json::object();
   std::vector<std::string> skipped;  // files that could not be read
 };
 
-void append(render::Scene& into, render::Scene&& from, const std::string& file) {
+// The numbers the page lists under a layer, for results that come without a report.json.
+nlohmann::json mesh_info(const render::MeshLayer& m) {
+  return {{"triangles", m.mesh.n_faces()}, {"vertices", m.mesh.n_vertices()}};
+}
+
+nlohmann::json skeleton_info(const render::SkeletonLayer& s) {
+  nlohmann::json info{{"nodes", s.nodes.rows()}, {"edges", s.edges.size()}};
+  if (s.radius.size() > 0 && s.radius.maxCoeff() > 0.0)
+    info.update({{"radius min", s.radius.minCoeff()}, {"radius mean", s.radius.mean()}, {"radius max", s.radius.maxCoeff()},
+                 {"sphere radius / ball radius", s.node_scale}});
+  return info;
+}
+
+nlohmann::json volume_info(const render::PictureContent::Volume& v) {
+  if (v.cell_quality.size() == 0) return {{"boundary triangles", v.boundary.surface.n_faces()}};
+  return {{"hexahedra", v.cell_quality.size()},
+          {"scaled jacobian min", v.cell_quality.minCoeff()},
+          {"scaled jacobian mean", v.cell_quality.mean()},
+          {"inverted (sj <= 0)", (v.cell_quality.array() <= 0.0).count()}};
+}
+
+// Adds `from`'s layers, named "<layer>: <file>", with their numbers.
+void append(FolderResults& into, render::Scene&& from, const std::string& file,
+            const std::optional<render::PictureContent::Volume>& volume = std::nullopt) {
   for (auto& m : from.meshes) {
     m.name = fmt::format("{}: {}", m.name, file);
-    into.meshes.push_back(std::move(m));
+    into.layer_info[m.name] = volume && (m.name.rfind("hex mesh", 0) == 0 || m.name.rfind("tet mesh", 0) == 0)
+                                  ? volume_info(*volume)
+                                  : mesh_info(m);
+    into.scene.meshes.push_back(std::move(m));
   }
   for (auto& s : from.skeletons) {
     s.name = fmt::format("{}: {}", s.name, file);
-    into.skeletons.push_back(std::move(s));
+    into.layer_info[s.name] = skeleton_info(s);
+    into.scene.skeletons.push_back(std::move(s));
   }
+}
+
+// A skeleton written as .obj (polyskel skeleton -o S.obj: 'v' and 'l' lines, no faces).
+bool is_skeleton_obj(const fs::path& p) {
+  std::ifstream in(p);
+  std::string line;
+  bool lines = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("f ", 0) == 0) return false;
+    if (line.rfind("l ", 0) == 0 || line.rfind("e ", 0) == 0) lines = true;
+  }
+  return lines;
 }
 
 // Recognised files, up to two folder levels: labeling.txt (with surface.obj or labeling.ply
@@ -111,19 +152,24 @@ FolderResults scan_folder(const fs::path& root) {
       TriMesh mesh = read_input_mesh(surface);
       Eigen::VectorXi labels = io::read_labels(p, mesh.n_faces());
       c.surfaces.push_back({rel(surface), std::move(mesh), std::move(labels), false});
-      append(out.scene, render::picture_scene(c), rel(p));
+      append(out, render::picture_scene(c), rel(p));
       used.insert(surface);
     });
   }
   for (const auto& p : files) {
     if (used.count(p)) continue;
     const std::string ext = lower_extension(p);
+    fs::path same_stem_mesh = p;
+    same_stem_mesh.replace_extension(".mesh");
     if (p.filename() == "polycube.obj") {
       attempt(p, [&] {
         render::PictureContent c;
         c.surfaces.push_back({rel(p), read_input_mesh(p), std::nullopt, true});
-        append(out.scene, render::picture_scene(c), rel(p));
+        append(out, render::picture_scene(c), rel(p));
       });
+    } else if (ext == ".vtk" && fs::exists(same_stem_mesh)) {
+      // polycube writes its hex mesh as hex.mesh and hex.vtk: one layer is enough.
+      continue;
     } else if (ext == ".mesh" || ext == ".vtk") {
       attempt(p, [&] {
         render::PictureContent c;
@@ -131,25 +177,30 @@ FolderResults scan_folder(const fs::path& root) {
         render::Scene s = render::picture_scene(c);
         for (const auto& m : s.meshes)
           if (m.name == "tet mesh") out.hidden.push_back(fmt::format("{}: {}", m.name, rel(p)));
-        append(out.scene, std::move(s), rel(p));
+        append(out, std::move(s), rel(p), c.volume);
       });
-    } else if (ext == ".skel" || ext == ".cg") {
+    } else if (ext == ".skel" || ext == ".cg" || (ext == ".obj" && is_skeleton_obj(p))) {
       attempt(p, [&] {
         render::Scene s;
         s.skeletons.push_back(skeleton_layer(skeleton::read_skeleton(p)));
-        append(out.scene, std::move(s), rel(p));
+        append(out, std::move(s), rel(p));
       });
     } else if (ext == ".obj" || ext == ".off" || ext == ".ply" || ext == ".stl") {
       attempt(p, [&] {
         render::PictureContent c;
         c.surfaces.push_back({rel(p), read_input_mesh(p), std::nullopt, false});
-        append(out.scene, render::picture_scene(c), rel(p));
+        append(out, render::picture_scene(c), rel(p));
       });
     }
   }
   // A skeleton is seen through the surfaces: make them translucent when there is one.
   if (!out.scene.skeletons.empty())
     for (auto& m : out.scene.meshes) m.opacity = std::min(m.opacity, 0.45);
+  // Results of one folder overlap in space (a labelling, its PolyCube and its hex mesh): show
+  // the first surface layer and the skeletons at start, list the others unchecked.
+  for (std::size_t k = 1; k < out.scene.meshes.size(); ++k)
+    if (std::find(out.hidden.begin(), out.hidden.end(), out.scene.meshes[k].name) == out.hidden.end())
+      out.hidden.push_back(out.scene.meshes[k].name);
   return out;
 }
 
@@ -202,17 +253,22 @@ std::string read_file(const fs::path& p) {
 }
 
 void serve(const ViewArgs& a) {
+  if (!fs::exists(a.folder)) throw IoError(a.folder, "no such folder");
+  if (!fs::is_directory(a.folder)) throw IoError(a.folder, "not a folder (polyskel view takes a folder of results)");
   const fs::path folder = fs::canonical(a.folder);
-  if (!fs::is_directory(folder)) throw IoError(a.folder, "not a folder");
-  const fs::path viewer = find_viewer(a.viewer_dir);
   FolderResults results = scan_folder(folder);
+  if (results.scene.meshes.empty() && results.scene.skeletons.empty() && results.reports.empty())
+    throw InvalidInputError(fmt::format(
+        "nothing to show in {}: no mesh, labelling, PolyCube, volume mesh, skeleton or report.json{}", a.folder,
+        results.skipped.empty() ? std::string() : fmt::format(" ({} file(s) unreadable: {})", results.skipped.size(), results.skipped.front())));
+  const fs::path viewer = find_viewer(a.viewer_dir);
   std::string glb;
   if (!results.scene.meshes.empty() || !results.scene.skeletons.empty()) {
     const auto bytes = render::encode_glb(results.scene);
     glb.assign(bytes.begin(), bytes.end());
   }
   nlohmann::json api{{"folder", folder.string()}, {"layers", nlohmann::json::array()}, {"hidden", results.hidden},
-                     {"reports", results.reports}, {"skipped", results.skipped}};
+                     {"reports", results.reports}, {"layer_info", results.layer_info}, {"skipped", results.skipped}};
   for (const auto& m : results.scene.meshes) api["layers"].push_back(m.name);
   for (const auto& s : results.scene.skeletons) api["layers"].push_back(s.name);
   const std::string api_body = api.dump();
@@ -285,9 +341,9 @@ void register_view(CLI::App& app, const GlobalOptions& /*global*/) {
   auto* command = app.add_subcommand(
       "view", "serve a browser viewer of the results in a folder (127.0.0.1 only; prints the address)");
   auto a = std::make_shared<ViewArgs>();
+  // DIR is checked in the body (one error line, as every other failure), not by CLI11.
   command->add_option("DIR", a->folder, "folder with results (labeling.txt, polycube.obj, .mesh, .skel, report.json, ...)")
-      ->required()
-      ->check(CLI::ExistingDirectory);
+      ->required();
   command->add_option("--port", a->port, "port on 127.0.0.1 (0: any free port)")->check(CLI::Range(0, 65535))
       ->capture_default_str();
   command->add_option("--max-seconds", a->max_seconds, "stop after this many seconds (0: run until stopped)")

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "polyskel/core/atomic_file.h"
@@ -77,13 +78,15 @@ int add_material(tinygltf::Model& model, const std::string& name, Rgb8 color, do
   return static_cast<int>(model.materials.size()) - 1;
 }
 
-void add_node(tinygltf::Model& model, const std::string& name, const tinygltf::Mesh& mesh) {
+void add_node(tinygltf::Model& model, const std::string& name, const tinygltf::Mesh& mesh,
+              const std::map<std::string, double>& numbers = {}) {
   model.meshes.push_back(mesh);
   tinygltf::Node node;
   node.name = name;
   // Loaders may rewrite node names (three.js drops ':' '/' '.'): keep the layer name in extras.
   tinygltf::Value::Object extras;
   extras["layer"] = tinygltf::Value(name);
+  for (const auto& [key, value] : numbers) extras[key] = tinygltf::Value(value);
   node.extras = tinygltf::Value(extras);
   node.mesh = static_cast<int>(model.meshes.size()) - 1;
   model.nodes.push_back(node);
@@ -172,7 +175,8 @@ void add_skeleton_layer(tinygltf::Model& model, const SkeletonLayer& layer, std:
                    TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, n);
   points.material = add_material(model, name + " nodes", layer.node_color, 1.0);
   mesh.primitives.push_back(points);
-  add_node(model, name, mesh);
+  // A viewer draws node i as a sphere of node_scale x _RADIUS[i], as the pictures do.
+  add_node(model, name, mesh, {{"node_scale", layer.node_scale}});
 }
 
 }  // namespace

@@ -184,17 +184,26 @@ RgbImage render_picture(const PictureContent& content, const PictureOptions& opt
       draw_text(image, n - w - 6 * scale, n - h - 4 * scale, views[k] + " view", {90, 90, 90}, scale);
     }
   }
-  // Title and notes, top left; legend, top right; colour bar under the legend.
-  // When the text would run into the legend, the legend goes under the text instead.
-  int y = 6 * scale, text_right = 0;
+  // Title and notes, top left, on a light panel so that they read over the model; legend, top
+  // right; colour bar under the legend. When the text would run into the legend, the legend
+  // goes under the text instead.
+  int text_h = 0, text_right = 0;
+  if (!content.title.empty()) {
+    text_right = text_size(content.title, scale + 1).first;
+    text_h += 12 * (scale + 1);
+  }
+  for (const auto& note : deco.notes) {
+    text_right = std::max(text_right, text_size(note, scale).first);
+    text_h += 10 * scale;
+  }
+  if (text_h > 0) fill_rect(image, 2 * scale, 2 * scale, text_right + 8 * scale, text_h + 4 * scale, {255, 255, 255}, 0.85);
+  int y = 6 * scale;
   if (!content.title.empty()) {
     draw_text(image, 6 * scale, y, content.title, kInk, scale + 1);
-    text_right = text_size(content.title, scale + 1).first;
     y += 12 * (scale + 1);
   }
   for (const auto& note : deco.notes) {
     draw_text(image, 6 * scale, y, note, {70, 70, 70}, scale);
-    text_right = std::max(text_right, text_size(note, scale).first);
     y += 10 * scale;
   }
   text_right += 6 * scale;

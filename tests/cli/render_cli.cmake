@@ -29,6 +29,15 @@ else()
   set_tests_properties(cli_view_prints_address PROPERTIES DISABLED TRUE)
 endif()
 
+# Failures: one line on stderr, non-zero exit, nothing served.
+file(MAKE_DIRECTORY ${RV_DIR}/empty_folder)
+polyskel_add_cli_failure_test(NAME view_missing_folder OUT_DIR ${RV_DIR}/view_fail1 EXPECT "no such folder"
+                              ARGS view ${RV_DIR}/no_such_folder --max-seconds 1)
+polyskel_add_cli_failure_test(NAME view_empty_folder OUT_DIR ${RV_DIR}/view_fail2 EXPECT "nothing to show"
+                              ARGS view ${RV_DIR}/empty_folder --max-seconds 1)
+polyskel_add_cli_failure_test(NAME view_file_not_folder OUT_DIR ${RV_DIR}/view_fail3 EXPECT "not a folder"
+                              ARGS view ${spot} --max-seconds 1)
+
 # The browser test: headless Chromium through playwright-core (skipped, exit 77, when absent).
 find_program(NODE_EXECUTABLE node)
 if(NODE_EXECUTABLE AND TARGET polyskel_viewer)

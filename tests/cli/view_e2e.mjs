@@ -64,6 +64,10 @@ mkdirSync(work, { recursive: true });
 execFileSync(polyskel, ['-q', 'polycube', join(dataDir, 'spot.obj'), '-o', join(work, 'polycube'), '--stage', 'labeling'],
              { stdio: ['ignore', 'ignore', 'inherit'] });
 const report = JSON.parse(readFileSync(join(work, 'polycube', 'report.json'), 'utf8'));
+// And a three-node skeleton (.skel: id, centre, radius, neighbours): drawn as spheres sized by
+// the radii, with its numbers listed under its toggle.
+writeFileSync(join(work, 'line.skel'),
+              'ID Cx Cy Cz RADIUS #NEIGHBORS NEIGHBORS_LIST\n3\n0 0 0 0 0.2 1 1\n1 0 0.3 0 0.3 2 0 2\n2 0 0.6 0 0.25 1 1\n');
 
 // 2. Serve it (the server stops by itself after 90 s whatever happens to this script).
 const server = spawn(polyskel, ['view', work, '--max-seconds', '90'], { stdio: ['ignore', 'pipe', 'inherit'] });
@@ -89,7 +93,7 @@ try {
   });
   const page = await browser.newPage({ viewport: { width: 1100, height: 700 } });
   page.on('pageerror', (e) => errors.push(String(e)));
-  page.on('requestfailed', (r) => errors.push('request failed: ' + r.url()));
+  page.on('requestfailed', (r) => errors.push('request failed: ' + r.url() + ' (' + (r.failure() && r.failure().errorText) + ')'));
   page.on('console', (m) => { if (m.type() === 'error') errors.push('console: ' + m.text()); });
   await page.goto(url);
   await page.waitForSelector('#status[data-state="loaded"], #status[data-state="error"], #status[data-state="empty"]',
@@ -124,8 +128,12 @@ try {
   const layers = await page.locator('#layers label').allTextContents();
   console.log(`layers: ${layers.join(' | ')}`);
   if (!layers.some((l) => l.includes('labels'))) fail('no labels layer toggle');
-  // Toggling the only layer off leaves a blank view.
-  await page.locator('#layers input').first().uncheck();
+  if (!layers.some((l) => l.includes('skeleton'))) fail('no skeleton layer toggle');
+  if ((await page.getAttribute('#status', 'data-skeletons')) !== '1') fail('skeleton nodes not drawn as spheres');
+  const info = await page.textContent('#layers');
+  if (!info.includes('nodes') || !info.includes('radius max')) fail(`skeleton numbers not listed: '${info}'`);
+  // Toggling every layer off leaves a blank view.
+  for (const input of await page.locator('#layers input').all()) await input.uncheck();
   await page.waitForTimeout(300);
   const blank = decodePng(await page.screenshot({ clip: box }));
   let left = 0;

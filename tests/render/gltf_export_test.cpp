@@ -5,7 +5,9 @@
 #include <tiny_gltf.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
+#include <vector>
 
 #include "polyskel/core/error.h"
 #include "support/shapes.h"
@@ -102,6 +104,104 @@ TEST(GltfExport, round_trip_through_tinygltf) {
   float r2 = 0.0f;
   std::memcpy(&r2, m.buffers[0].data.data() + rv.byteOffset + 2 * sizeof(float), sizeof(float));
   EXPECT_FLOAT_EQ(r2, 0.3f);
+}
+
+// Bytes per element of an accessor (glTF 2.0 §3.6.2.2: component size x component count).
+std::size_t element_size(const tinygltf::Accessor& a) {
+  return static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType)) *
+                                  tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type)));
+}
+
+// What any glTF 2.0 viewer relies on, checked on the re-read model: every index in range,
+// every view inside its buffer, every accessor inside its view, aligned to its component
+// size, POSITION with exact min / max, index values below the vertex count.
+void expect_structurally_valid(const tinygltf::Model& m) {
+  EXPECT_EQ(m.asset.version, "2.0");
+  ASSERT_EQ(m.buffers.size(), 1u);
+  const std::size_t buffer_size = m.buffers[0].data.size();
+  EXPECT_EQ(buffer_size % 4, 0u);
+  for (const auto& view : m.bufferViews) {
+    EXPECT_EQ(view.buffer, 0);
+    EXPECT_EQ(view.byteOffset % 4, 0u);
+    EXPECT_GT(view.byteLength, 0u);
+    EXPECT_LE(view.byteOffset + view.byteLength, buffer_size);
+  }
+  for (const auto& a : m.accessors) {
+    ASSERT_GE(a.bufferView, 0);
+    ASSERT_LT(static_cast<std::size_t>(a.bufferView), m.bufferViews.size());
+    const auto& view = m.bufferViews[static_cast<std::size_t>(a.bufferView)];
+    EXPECT_GT(a.count, 0u);
+    const std::size_t size = element_size(a);
+    ASSERT_GT(size, 0u);
+    const std::size_t stride = view.byteStride > 0 ? view.byteStride : size;
+    EXPECT_LE(a.byteOffset + stride * (a.count - 1) + size, view.byteLength);
+    const auto component = static_cast<std::size_t>(tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType)));
+    EXPECT_EQ((view.byteOffset + a.byteOffset) % component, 0u);
+  }
+  for (const auto& node : m.nodes) {
+    ASSERT_GE(node.mesh, 0);
+    ASSERT_LT(static_cast<std::size_t>(node.mesh), m.meshes.size());
+  }
+  for (const auto& mesh : m.meshes)
+    for (const auto& prim : mesh.primitives) {
+      ASSERT_TRUE(prim.attributes.count("POSITION"));
+      const auto& pos = m.accessors.at(static_cast<std::size_t>(prim.attributes.at("POSITION")));
+      EXPECT_EQ(pos.componentType, TINYGLTF_COMPONENT_TYPE_FLOAT);
+      EXPECT_EQ(pos.type, TINYGLTF_TYPE_VEC3);
+      ASSERT_EQ(pos.minValues.size(), 3u);
+      ASSERT_EQ(pos.maxValues.size(), 3u);
+      // min / max must be the actual bounds of the data.
+      const auto& view = m.bufferViews[static_cast<std::size_t>(pos.bufferView)];
+      const unsigned char* base = m.buffers[0].data.data() + view.byteOffset + pos.byteOffset;
+      std::vector<double> lo(3, 1e300), hi(3, -1e300);
+      for (std::size_t i = 0; i < 3 * pos.count; ++i) {
+        float v;
+        std::memcpy(&v, base + sizeof(float) * i, sizeof v);
+        ASSERT_TRUE(std::isfinite(v));
+        lo[i % 3] = std::min(lo[i % 3], static_cast<double>(v));
+        hi[i % 3] = std::max(hi[i % 3], static_cast<double>(v));
+      }
+      for (std::size_t d = 0; d < 3; ++d) {
+        EXPECT_EQ(pos.minValues[d], lo[d]);
+        EXPECT_EQ(pos.maxValues[d], hi[d]);
+      }
+      for (const auto& [name, index] : prim.attributes)
+        EXPECT_EQ(m.accessors.at(static_cast<std::size_t>(index)).count, pos.count) << name;
+      if (prim.indices >= 0) {
+        const auto& idx = m.accessors.at(static_cast<std::size_t>(prim.indices));
+        EXPECT_EQ(idx.type, TINYGLTF_TYPE_SCALAR);
+        ASSERT_EQ(idx.componentType, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT);
+        const auto& iv = m.bufferViews[static_cast<std::size_t>(idx.bufferView)];
+        EXPECT_EQ(iv.target, TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+        for (std::size_t i = 0; i < idx.count; ++i) {
+          std::uint32_t v;
+          std::memcpy(&v, m.buffers[0].data.data() + iv.byteOffset + idx.byteOffset + sizeof v * i, sizeof v);
+          EXPECT_LT(v, pos.count);
+        }
+        if (prim.mode == TINYGLTF_MODE_LINE) {
+          EXPECT_EQ(idx.count % 2, 0u);
+        }
+      }
+      if (prim.mode == TINYGLTF_MODE_TRIANGLES && prim.indices < 0) {
+        EXPECT_EQ(pos.count % 3, 0u);
+      }
+      ASSERT_GE(prim.material, 0);
+      ASSERT_LT(static_cast<std::size_t>(prim.material), m.materials.size());
+    }
+}
+
+TEST(GltfExport, every_accessor_and_view_is_within_bounds) {
+  Scene scene = labelled_scene_with_skeleton();
+  MeshLayer far;  // far from the origin, negative coordinates: min / max are not trivial
+  far.name = "far";
+  far.mesh = test::icosphere(2);
+  far.mesh.V = (far.mesh.V * 3.0).rowwise() + Eigen::RowVector3d(-50.0, 7.5, 1e3);
+  scene.meshes.push_back(far);
+  const tinygltf::Model m = load(encode_glb(scene));
+  expect_structurally_valid(m);
+  const tinygltf::Node* sk = find_node(m, "skeleton");
+  ASSERT_NE(sk, nullptr);
+  EXPECT_DOUBLE_EQ(sk->extras.Get("node_scale").GetNumberAsDouble(), scene.skeletons[0].node_scale);
 }
 
 TEST(GltfExport, bad_scenes_throw) {

@@ -9,8 +9,12 @@
 /// with unshared vertices (flat shading: POSITION, NORMAL, and COLOR_0 as linear float RGB when
 /// the layer has per-face colours; glTF colours are linear, ours sRGB, so they are converted),
 /// material double-sided, alphaMode BLEND when translucent. Each node's extras hold
-/// {"layer": name}, since some loaders rewrite node names. A skeleton layer has a LINES primitive (its edges, indexed) and a POINTS
-/// primitive (its nodes) whose custom attribute `_RADIUS` holds the maximal-ball radii.
+/// {"layer": name}, since some loaders rewrite node names. A skeleton layer has a LINES
+/// primitive (its edges, indexed) and a POINTS primitive (its nodes) whose custom attribute
+/// `_RADIUS` holds the maximal-ball radii; its extras add {"node_scale": s}: node i is drawn as
+/// a sphere of s x _RADIUS[i], as in the pictures. Every accessor has its count, type and
+/// bufferView within the buffer, POSITION its min / max (glTF 2.0 §3.6.2: required), views
+/// are 4-byte aligned (tests/render/gltf_export_test.cpp checks all of it).
 
 #include <cstdint>
 #include <filesystem>
