@@ -168,12 +168,19 @@ RgbImage render_picture(const PictureContent& content, const PictureOptions& opt
       options.grid ? std::vector<std::string>{"front", "side", "top", "iso"} : std::vector<std::string>{options.view};
   const int tiles = options.grid ? 2 : 1;
   const int tile = n / tiles;
+  // The tiles of the top row leave the title and notes their own band, so no text is drawn
+  // over the model.
+  int text_band = 0;
+  if (!content.title.empty()) text_band += 12 * (scale + 1);
+  text_band += 10 * scale * static_cast<int>(deco.notes.size());
+  if (text_band > 0) text_band = std::min(text_band + 8 * scale, tile / 3);
   for (std::size_t k = 0; k < views.size(); ++k) {
     const int tx = static_cast<int>(k) % tiles * tile, ty = static_cast<int>(k) / tiles * tile;
-    const OrthoCamera camera = view_camera(views[k], points, tile, tile);
+    const int top = ty == 0 ? text_band : 0;
+    const OrthoCamera camera = view_camera(views[k], points, tile, tile - top);
     const RgbImage part = render_scene(scene, camera, shading);
-    for (int y = 0; y < tile; ++y)
-      for (int x = 0; x < tile; ++x) image(tx + x, ty + y) = part(x, y);
+    for (int y = 0; y < tile - top; ++y)
+      for (int x = 0; x < tile; ++x) image(tx + x, ty + top + y) = part(x, y);
     if (options.grid) {
       fill_rect(image, tx, ty, tile, 1, {170, 170, 170});
       fill_rect(image, tx, ty, 1, tile, {170, 170, 170});
