@@ -58,8 +58,10 @@ std::vector<Method> methods() {
           {"consensus", with_choice(RoiChoice::Consensus)}};
 }
 
+/// Wall-clock seconds of `runs` calls of f, sorted (median: [size / 2]; the minimum, [0], is
+/// the least disturbed by other jobs on a shared machine).
 template <class F>
-double median_seconds(int runs, F&& f) {
+std::vector<double> run_times(int runs, F&& f) {
   std::vector<double> times;
   for (int i = 0; i < runs; ++i) {
     Timer timer;
@@ -67,6 +69,12 @@ double median_seconds(int runs, F&& f) {
     times.push_back(timer.seconds());
   }
   std::sort(times.begin(), times.end());
+  return times;
+}
+
+template <class F>
+double median_seconds(int runs, F&& f) {
+  const std::vector<double> times = run_times(runs, std::forward<F>(f));
   return times[times.size() / 2];
 }
 
@@ -257,15 +265,17 @@ int run_speed(const fs::path& a, const fs::path& b, int levels, int profile_runs
   for (const Method& method : methods()) {
     const char* name = method.name;
     PoseRegistrationResult result;
-    constexpr int kRuns = 9;
+    constexpr int kRuns = 15;
     const std::clock_t cpu_start = std::clock();
-    const double seconds = median_seconds(kRuns, [&] { result = register_poses(source, target, method.options); });
+    const std::vector<double> times = run_times(kRuns, [&] { result = register_poses(source, target, method.options); });
     const double cpu_ms = 1e3 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC / kRuns;
-    fmt::print("  {:<10} CPU time (all threads) per run {:.1f} ms\n", name, cpu_ms);
     std::string stages;
     for (const auto& [stage, s] : result.stats.times) stages += fmt::format(" {} {:.1f} ms", stage, 1e3 * s);
-    fmt::print("  {:<10} median {:.1f} ms  (last run:{})  ROI {} vertices, area fraction {:.3f}\n", name, 1e3 * seconds,
-               stages, result.stats.n_roi_vertices, result.stats.roi_area_fraction);
+    fmt::print("  {:<10} wall-clock over {} runs: min {:.1f} ms, median {:.1f} ms; CPU time (all threads, TBB "
+               "waiting included) {:.1f} ms per run\n",
+               name, kRuns, 1e3 * times.front(), 1e3 * times[times.size() / 2], cpu_ms);
+    fmt::print("  {:<10} last run:{}; ROI {} vertices, area fraction {:.3f}\n", name, stages,
+               result.stats.n_roi_vertices, result.stats.roi_area_fraction);
   }
   IcpResult icp;
   IcpOptions icp_options;
