@@ -60,17 +60,23 @@ function addLayerToggle(node, visible, info) {
   layers.appendChild(label);
   // The layer's own numbers (sizes, hex quality, skeleton radii), also without a report.json.
   if (info && Object.keys(info).length) {
-    const table = document.createElement('table');
+    const table = numberTable(Object.entries(info));
     table.className = 'layer-info';
-    for (const [key, value] of Object.entries(info)) {
-      const tr = table.insertRow();
-      tr.insertCell().textContent = key;
-      const td = tr.insertCell();
-      td.textContent = formatValue(value);
-      if (typeof value === 'number') td.className = 'num';
-    }
     layers.appendChild(table);
   }
+}
+
+// A two-column table of [name, value] rows, numbers right-aligned.
+function numberTable(entries) {
+  const table = document.createElement('table');
+  for (const [key, value] of entries) {
+    const tr = table.insertRow();
+    tr.insertCell().textContent = key;
+    const td = tr.insertCell();
+    td.textContent = formatValue(value);
+    if (typeof value === 'number') td.className = 'num';
+  }
+  return table;
 }
 
 function formatValue(v) {
@@ -100,15 +106,7 @@ function showReports(reports) {
     const h = document.createElement('h3');
     h.textContent = name;
     root.appendChild(h);
-    const table = document.createElement('table');
-    for (const [key, value] of rows(reports[name], '', [], 0)) {
-      const tr = table.insertRow();
-      tr.insertCell().textContent = key;
-      const td = tr.insertCell();
-      td.textContent = formatValue(value);
-      if (typeof value === 'number') td.className = 'num';
-    }
-    root.appendChild(table);
+    root.appendChild(numberTable(rows(reports[name], '', [], 0)));
   }
 }
 
