@@ -20,6 +20,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "command.h"
 #include "picture_inputs.h"
@@ -252,6 +253,54 @@ std::string read_file(const fs::path& p) {
   return s.str();
 }
 
+/// What the server hands out.
+struct Site {
+  fs::path viewer;       ///< the built page
+  std::string api_body;  ///< /api/results
+  std::string glb;       ///< /scene.glb ("" when there is no layer)
+};
+
+/// Reads one request from `client`, answers it and closes the connection.
+void answer(const Site& site, int client) {
+  timeval timeout{5, 0};
+  ::setsockopt(client, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  std::string request;
+  char buffer[4096];
+  while (request.find("\r\n\r\n") == std::string::npos && request.size() < 65536) {
+    const ssize_t n = ::recv(client, buffer, sizeof buffer, 0);
+    if (n <= 0) break;
+    request.append(buffer, static_cast<std::size_t>(n));
+  }
+  std::istringstream line(request.substr(0, request.find("\r\n")));
+  std::string method, target;
+  line >> method >> target;
+  target = target.substr(0, target.find_first_of("?#"));
+  if (request.empty()) {
+    // A spare connection that never sent anything: nothing to answer.
+  } else if (method != "GET" && method != "HEAD") {
+    respond(client, 405, "text/plain", "only GET\n");
+  } else if (target == "/" || target == "/index.html") {
+    respond(client, 200, content_type("index.html"), read_file(site.viewer / "index.html"));
+  } else if (target == "/api/results") {
+    respond(client, 200, "application/json", site.api_body);
+  } else if (target == "/scene.glb" && !site.glb.empty()) {
+    respond(client, 200, content_type("scene.glb"), site.glb);
+  } else if (target.size() > 1 && target[1] != '/' && target.find("..") == std::string::npos &&
+             target.find('\\') == std::string::npos && fs::is_regular_file(site.viewer / target.substr(1))) {
+    respond(client, 200, content_type(target), read_file(site.viewer / target.substr(1)));
+  } else {
+    respond(client, 404, "text/plain", "not found\n");
+  }
+  // Half-close, then drain what the browser still sends: closing a socket with unread input
+  // makes the kernel answer with a reset, which can discard the end of the response in flight.
+  ::shutdown(client, SHUT_WR);
+  timeval drain{1, 0};
+  ::setsockopt(client, SOL_SOCKET, SO_RCVTIMEO, &drain, sizeof drain);
+  while (::recv(client, buffer, sizeof buffer, 0) > 0) {
+  }
+  ::close(client);
+}
+
 void serve(const ViewArgs& a) {
   if (!fs::exists(a.folder)) throw IoError(a.folder, "no such folder");
   if (!fs::is_directory(a.folder)) throw IoError(a.folder, "not a folder (polyskel view takes a folder of results)");
@@ -294,6 +343,10 @@ void serve(const ViewArgs& a) {
   std::printf("serving on http://127.0.0.1:%d/ (Ctrl-C to stop)\n", port);
   std::fflush(stdout);
 
+  // One thread per connection: browsers open spare connections that may stay silent, and a
+  // single-threaded server would make the other requests wait behind them (seen as aborted
+  // scene.glb requests). The site's data is shared, read-only, and outlives every thread.
+  const auto site = std::make_shared<const Site>(Site{viewer, api_body, std::move(glb)});
   const auto start = std::chrono::steady_clock::now();
   for (;;) {
     if (a.max_seconds > 0.0 &&
@@ -303,34 +356,7 @@ void serve(const ViewArgs& a) {
     if (::poll(&p, 1, 200) <= 0) continue;
     const int client = ::accept(server, nullptr, nullptr);
     if (client < 0) continue;
-    timeval timeout{5, 0};
-    ::setsockopt(client, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
-    std::string request;
-    char buffer[4096];
-    while (request.find("\r\n\r\n") == std::string::npos && request.size() < 65536) {
-      const ssize_t n = ::recv(client, buffer, sizeof buffer, 0);
-      if (n <= 0) break;
-      request.append(buffer, static_cast<std::size_t>(n));
-    }
-    std::istringstream line(request.substr(0, request.find("\r\n")));
-    std::string method, target;
-    line >> method >> target;
-    target = target.substr(0, target.find_first_of("?#"));
-    if (method != "GET" && method != "HEAD") {
-      respond(client, 405, "text/plain", "only GET\n");
-    } else if (target == "/" || target == "/index.html") {
-      respond(client, 200, content_type("index.html"), read_file(viewer / "index.html"));
-    } else if (target == "/api/results") {
-      respond(client, 200, "application/json", api_body);
-    } else if (target == "/scene.glb" && !glb.empty()) {
-      respond(client, 200, content_type("scene.glb"), glb);
-    } else if (target.size() > 1 && target[1] != '/' && target.find("..") == std::string::npos && target.find('\\') == std::string::npos &&
-               fs::is_regular_file(viewer / target.substr(1))) {
-      respond(client, 200, content_type(target), read_file(viewer / target.substr(1)));
-    } else {
-      respond(client, 404, "text/plain", "not found\n");
-    }
-    ::close(client);
+    std::thread([site, client] { answer(*site, client); }).detach();
   }
   ::close(server);
 }

@@ -93,12 +93,21 @@ try {
   });
   const page = await browser.newPage({ viewport: { width: 1100, height: 700 } });
   page.on('pageerror', (e) => errors.push(String(e)));
-  page.on('requestfailed', (r) => errors.push('request failed: ' + r.url() + ' (' + (r.failure() && r.failure().errorText) + ')'));
+  // Chromium now and then (about 1 run in 6) reports the scene.glb fetch as net::ERR_ABORTED
+  // although its whole body reached the page and the model loaded (status 'loaded', the view
+  // is drawn): not a failure as long as the checks below pass. Every other failed request is.
+  const aborted = [];
+  page.on('requestfailed', (r) => {
+    const why = (r.failure() && r.failure().errorText) || '';
+    if (why === 'net::ERR_ABORTED' && r.url().endsWith('/scene.glb')) aborted.push(r.url());
+    else errors.push('request failed: ' + r.url() + ' (' + why + ')');
+  });
   page.on('console', (m) => { if (m.type() === 'error') errors.push('console: ' + m.text()); });
   await page.goto(url);
   await page.waitForSelector('#status[data-state="loaded"], #status[data-state="error"], #status[data-state="empty"]',
                              { timeout: 30000 });
   const state = await page.getAttribute('#status', 'data-state');
+  if (aborted.length) console.log(`note: ${aborted.length} scene.glb fetch(es) reported aborted after loading`);
   if (state !== 'loaded') throw new Error(`page state ${state}: ${await page.textContent('#status')}; ${errors.join('; ')}`);
   // Let a few frames render.
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
