@@ -14,6 +14,10 @@ set_tests_properties(registration_cli_data PROPERTIES FIXTURES_SETUP registratio
 
 polyskel_add_cli_test(NAME register_json PASS_REGEX "\"matrix\"" ARGS register ${data}/source.obj ${data}/target.obj --json)
 polyskel_add_cli_test(NAME register_text PASS_REGEX "RMS on ROI" ARGS register ${data}/source.obj ${data}/target.obj)
+polyskel_add_cli_test(NAME register_trimmed PASS_REGEX "\"trimming_rounds\": [1-9]" ARGS register ${data}/source.obj
+                      ${data}/target.obj --fit trimmed --json)
+polyskel_add_cli_failure_test(NAME register_trimmed_with_consensus OUT_DIR ${out}/fail5 EXPECT "Trimmed"
+  ARGS register ${data}/source.obj ${data}/target.obj --fit trimmed --roi-choice consensus -o ${out}/fail5/a.obj)
 polyskel_add_cli_test(NAME register_outputs ARGS register ${data}/source.obj ${data}/target.obj
                       -o ${out}/aligned.obj --roi-out ${out}/roi.txt --roi-choice consensus)
 polyskel_add_cli_test(NAME register_outputs_readable PASS_REGEX "vertices" ARGS info ${out}/aligned.obj)
@@ -27,7 +31,8 @@ polyskel_add_cli_failure_test(NAME register_sequence_connectivity OUT_DIR ${out}
   ARGS register --sequence ${data}/source.obj ${data}/target.obj ${data}/smaller.obj -o ${out}/fail3)
 polyskel_add_cli_failure_test(NAME register_three_files OUT_DIR ${out}/fail4 EXPECT "SOURCE and TARGET"
   ARGS register ${data}/source.obj ${data}/target.obj ${data}/target2.obj -o ${out}/fail4/a.obj)
-set_tests_properties(cli_register_json cli_register_text cli_register_outputs cli_register_sequence
+set_tests_properties(cli_register_json cli_register_text cli_register_trimmed cli_register_trimmed_with_consensus
+                     cli_register_outputs cli_register_sequence
                      cli_register_connectivity_differs cli_register_degenerate_roi cli_register_sequence_connectivity
                      cli_register_three_files PROPERTIES FIXTURES_REQUIRED registration_cli)
 set_tests_properties(cli_register_outputs PROPERTIES FIXTURES_SETUP registration_cli_out)

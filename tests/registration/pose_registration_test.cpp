@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numbers>
 #include <random>
 
@@ -130,9 +131,32 @@ TEST_F(PoseRegistrationTest, articulated_tubes_align_on_the_body) {
   }
 }
 
-TEST_F(PoseRegistrationTest, articulated_flat_shape_needs_consensus) {
-  // The thesis' largest ROI spans the flat arms here (bench: 4.5 degrees off); consensus works.
+TEST_F(PoseRegistrationTest, articulated_flat_shape_needs_consensus_or_trimming) {
+  // The thesis' largest ROI spans the flat arms here (bench: 4.5 degrees off); consensus works,
+  // and so does the trimmed fit on that same ROI (the bent arms are under half of its area).
   expect_articulated_recovery(voxel_star_case(), consensus_options(), 3);
+  expect_articulated_recovery(voxel_star_case(), trimmed_options(), 3);
+}
+
+TEST_F(PoseRegistrationTest, trimmed_fit_stays_in_the_roi_and_is_deterministic) {
+  const ArticulatedCase c = voxel_star_case();
+  const TriMesh target = test::bend(c.mesh, c.joints);
+  PoseRegistrationResult one, two;
+  {
+    ThreadLimit limit(1);
+    one = register_poses(c.mesh, target, trimmed_options());
+  }
+  {
+    ThreadLimit limit(2);
+    two = register_poses(c.mesh, target, trimmed_options());
+  }
+  EXPECT_EQ(one.motion.matrix(), two.motion.matrix());
+  EXPECT_EQ(one.roi, two.roi);
+  // The kept set is a subset of the curvature ROI, about half of its area.
+  EXPECT_TRUE(std::includes(one.curvature_roi.begin(), one.curvature_roi.end(), one.roi.begin(), one.roi.end()));
+  EXPECT_NEAR(one.stats.roi_area_fraction, 0.5 * one.stats.curvature_roi_area_fraction,
+              0.02 * one.stats.curvature_roi_area_fraction);
+  EXPECT_GT(one.stats.trimming_rounds, 0);
 }
 
 TEST_F(PoseRegistrationTest, degenerate_roi_is_reported) {
