@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
-// Picture benchmarks (issue 7: a 100K-face mesh at 1024 x 1024 in under 0.3 s):
-//   BM_Render_Shaded/threads   render_scene, one view, no supersampling (the target)
-//   BM_Render_Picture/ss       render_picture as `polyskel render` draws it (ss x ss samples)
+// Picture benchmarks (issue 7: a 100K-face mesh at 1024 x 1024 in under 0.3 s, with the
+// default 2 x 2 supersampling; figures and profile in docs/render.md):
+//   BM_Render_Shaded/threads   render_scene, one view, 1 sample per pixel, 1 or 2 threads
+//   BM_Render_Picture/ss       render_picture as `polyskel render` draws it (ss x ss samples;
+//                              /2 is the default picture, the target)
 //   BM_Render_Png              PNG encoding of the 1024 x 1024 picture
 //   BM_Render_Glb              glTF export of the mesh
 // Input: a torus of 250 x 200 quads = 100,000 triangles (procedural, reproducible anywhere).
