@@ -2,8 +2,9 @@
 // bench_registration: pose registration (thesis Appendix A, LargestArea and Consensus ROI
 // choices) against a point-to-point ICP started from the identity.
 //
-//   polyskel_bench_registration synthetic            generated articulated pairs, known answer
-//   polyskel_bench_registration sequence DIR [REF]   every pose of DIR aligned to its reference
+//   polyskel_bench_registration synthetic [F]        generated articulated pairs, known answer
+//   polyskel_bench_registration sequence DIR [REF|-] [F]   every pose of DIR aligned to its
+//       reference (REF, or "-": the file named *reference*); F: the trimmed fit's area fraction
 //   polyskel_bench_registration speed A B [LEVELS] [profile RUNS [THREADS]]   A and B 1-to-4
 //       subdivided LEVELS times (2); "profile": RUNS thesis runs only, nothing printed (for a
 //       profiler or an instruction counter; RUNS = 0 measures the reading and subdivision)
@@ -52,10 +53,10 @@ struct Method {
   const char* name;
   PoseRegistrationOptions options;
 };
-std::vector<Method> methods() {
-  return {{"thesis", with_choice(RoiChoice::LargestArea)},
-          {"trimmed", with_choice(RoiChoice::LargestArea, RoiFit::Trimmed)},
-          {"consensus", with_choice(RoiChoice::Consensus)}};
+std::vector<Method> methods(double trimmed_fraction = PoseRegistrationOptions{}.trimmed_area_fraction) {
+  Method trimmed{"trimmed", with_choice(RoiChoice::LargestArea, RoiFit::Trimmed)};
+  trimmed.options.trimmed_area_fraction = trimmed_fraction;
+  return {{"thesis", with_choice(RoiChoice::LargestArea)}, trimmed, {"consensus", with_choice(RoiChoice::Consensus)}};
 }
 
 /// Wall-clock seconds of `runs` calls of f, sorted (median: [size / 2]; the minimum, [0], is
@@ -109,7 +110,7 @@ std::vector<Case> synthetic_cases() {
   return cases;
 }
 
-int run_synthetic() {
+int run_synthetic(double trimmed_fraction) {
   fmt::print("{:<24} {:<12} {:>7} {:>12} {:>14} {:>10} {:>9}\n", "case", "method", "motion", "rot.err(deg)",
              "unbent RMS/diag", "ROI frac", "ms");
   for (const Case& c : synthetic_cases()) {
@@ -130,7 +131,7 @@ int run_synthetic() {
                    test::rotation_error_degrees(motion.rotation, truth.rotation), rms / diagonal, roi_fraction,
                    1e3 * seconds);
       };
-      for (const Method& method : methods()) {
+      for (const Method& method : methods(trimmed_fraction)) {
         PoseRegistrationResult result;
         const double seconds = median_seconds(5, [&] { result = register_poses(c.mesh, target, method.options); });
         report(method.name, result.motion, result.stats.roi_area_fraction, seconds);
@@ -167,7 +168,7 @@ Residuals residuals(const RigidMotion& motion, const Eigen::MatrixX3d& source, c
   return {std::sqrt(r.squaredNorm() / static_cast<double>(r.size())), sorted[sorted.size() / 2], aligned / area.sum()};
 }
 
-int run_sequence(const fs::path& folder, const std::string& reference_name) {
+int run_sequence(const fs::path& folder, const std::string& reference_name, double trimmed_fraction) {
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(folder))
     if (entry.path().extension() == ".obj") files.push_back(entry.path());
@@ -189,7 +190,7 @@ int run_sequence(const fs::path& folder, const std::string& reference_name) {
     const Eigen::VectorXd area = compute_gaussian_curvature(pose).area;
     const std::string name = path.stem().string();
     RigidMotion thesis_motion;
-    for (const Method& method : methods()) {
+    for (const Method& method : methods(trimmed_fraction)) {
       PoseRegistrationResult result;
       const double seconds = median_seconds(3, [&] { result = register_poses(pose, reference, method.options); });
       if (std::string(method.name) == "thesis") thesis_motion = result.motion;
@@ -291,8 +292,11 @@ int main(int argc, char** argv) {
   set_log_level(spdlog::level::warn);
   const std::vector<std::string> args(argv + 1, argv + argc);
   try {
-    if (!args.empty() && args[0] == "synthetic") return run_synthetic();
-    if (args.size() >= 2 && args[0] == "sequence") return run_sequence(args[1], args.size() > 2 ? args[2] : "");
+    if (!args.empty() && args[0] == "synthetic")
+      return run_synthetic(args.size() > 1 ? std::stod(args[1]) : PoseRegistrationOptions{}.trimmed_area_fraction);
+    if (args.size() >= 2 && args[0] == "sequence")
+      return run_sequence(args[1], args.size() > 2 && args[2] != "-" ? args[2] : "",
+                          args.size() > 3 ? std::stod(args[3]) : PoseRegistrationOptions{}.trimmed_area_fraction);
     if (args.size() >= 3 && args[0] == "candidates") return run_candidates(args[1], args[2]);
     if (args.size() >= 3 && args[0] == "speed")
       return run_speed(args[1], args[2], args.size() > 3 ? std::stoi(args[3]) : 2,
@@ -302,6 +306,6 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "bench_registration: {}\n", e.what());
     return 1;
   }
-  fmt::print(stderr, "usage: polyskel_bench_registration synthetic | sequence DIR [REF] | speed A B [LEVELS]\n");
+  fmt::print(stderr, "usage: polyskel_bench_registration synthetic [FRACTION] | sequence DIR [REF|-] [FRACTION] | candidates A B | speed A B [LEVELS] [profile RUNS [THREADS]]\n");
   return 1;
 }
