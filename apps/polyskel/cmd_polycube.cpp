@@ -101,6 +101,7 @@ int run_polycube(PolycubeArguments& a) {
                              {"frozen_charts", result.hill_climbing.n_frozen_charts},
                              {"restarts", result.hill_climbing.n_restarts},
                              {"used_restart_strategy", result.hill_climbing.used_restart},
+                             {"turning_points_straightened", result.hill_climbing.n_straightened},
                              {"stop_reason", result.hill_climbing.stop_reason}};
   report["validity_repair"] = {{"rounds", result.repair.rounds},
                                {"corners_split", result.repair.corners_split},

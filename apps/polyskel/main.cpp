@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
   }
 
   set_log_level(global.quiet ? spdlog::level::err
+                : global.verbosity >= 3 ? spdlog::level::trace
                 : global.verbosity >= 2 ? spdlog::level::debug
                 : global.verbosity == 1 ? spdlog::level::info
                                         : spdlog::level::warn);

@@ -23,7 +23,7 @@ for mesh in "$shared"/data/polycube/*.obj "$shared"/data/polycube/*.off "$shared
   dir=$out/${name%.*}
   rm -rf "$dir"
   start=$(date +%s.%N)
-  "$bin" -q polycube "$mesh" -o "$dir" --max-seconds "$max_seconds" "${extra[@]}" --json > "$dir.json" 2> "$dir.err"
+  "$bin" -q polycube "$mesh" -o "$dir" --stage labeling --max-seconds "$max_seconds" "${extra[@]}" --json > "$dir.json" 2> "$dir.err"
   rc=$?
   secs=$(echo "$(date +%s.%N) - $start" | bc)
   if [ ! -f "$dir/report.json" ]; then

@@ -27,6 +27,13 @@ Eigen::VectorXd face_areas(const TriMesh& mesh) {
   return A;
 }
 
+Eigen::MatrixX3d face_centroids(const TriMesh& mesh) {
+  Eigen::MatrixX3d C(mesh.n_faces(), 3);
+  for (int f = 0; f < mesh.n_faces(); ++f)
+    C.row(f) = (mesh.vertex(mesh.F(f, 0)) + mesh.vertex(mesh.F(f, 1)) + mesh.vertex(mesh.F(f, 2))).transpose() / 3.0;
+  return C;
+}
+
 Eigen::MatrixX3d vertex_normals(const TriMesh& mesh) {
   Eigen::MatrixX3d N = Eigen::MatrixX3d::Zero(mesh.n_vertices(), 3);
   for (int f = 0; f < mesh.n_faces(); ++f) {

@@ -23,6 +23,7 @@ PolycubeEnergy::PolycubeEnergy(const TriMesh& mesh, const geometry::MeshAdjacenc
                                const GraphCutLabelingOptions& options) {
   options.validate();
   const int n_faces = mesh.n_faces();
+  compactness_ = options.compactness;
   normals_ = geometry::face_normals(mesh);
   const Eigen::VectorXd areas = geometry::face_areas(mesh);
   const double mean_area = n_faces > 0 ? areas.mean() : 1.0;

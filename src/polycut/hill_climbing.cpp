@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <limits>
+#include <optional>
 
 #include "polyskel/core/log.h"
 #include "polyskel/core/timer.h"
@@ -52,6 +53,8 @@ class HillClimber {
         problem_(problem),
         options_(options),
         radius_(options.bias_radius_rel * geometry::bounding_box(mesh.V).diagonal()),
+        bias_scale_(std::max(1.0, problem.compactness() / 3.0)),
+        max_bias_(options.max_bias * bias_scale_),
         locator_(mesh, radius_),
         face_areas_(geometry::face_areas(mesh)),
         mean_edge_length_(geometry::mean_edge_length(mesh)),
@@ -61,12 +64,14 @@ class HillClimber {
   HillClimbingResult run(const Labeling& initial, const ProgressCallback& progress) {
     HillClimbingResult result;
     Timer timer;
-    std::vector<Branch> branches(kNumBranches);
-    for (auto& branch : branches) {
-      branch.labels = initial;
-      branch.bias = Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(mesh_.n_faces(), 6);
-      evaluate(branch);
-    }
+    // Beyond the thesis: wiggles are straightened before any biasing; what is left needs
+    // the search (and a labelling with few turning points is often solved right here).
+    Branch start;
+    start.labels = initial;
+    start.bias = Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(mesh_.n_faces(), 6);
+    evaluate(start);
+    straighten(start, allowed_, result);
+    std::vector<Branch> branches(kNumBranches, start);
     bool restart = options_.strategy == HillClimbingStrategy::Restart;
     result.used_restart = restart;
     int best_turning_points = std::numeric_limits<int>::max();
@@ -94,6 +99,14 @@ class HillClimber {
         last_progress = result.iterations;
         best_turning_points = std::min(best_turning_points, min_tp);
       }
+      remember_if_best(branches);
+      if (options_.straighten_every > 0 && result.iterations % options_.straighten_every == 0 &&
+          straighten_into_all(branches, result, min_tp)) {
+        solved = find_solved(branches);
+        if (solved >= 0) break;
+        last_progress = result.iterations;
+        best_turning_points = std::min(best_turning_points, branches[0].n_turning_points);
+      }
       if (options_.strategy == HillClimbingStrategy::Auto &&
           result.iterations - last_progress >= options_.stall_iterations) {
         // Stalled: thaw the frozen charts around the turning points left, restart every
@@ -101,6 +114,11 @@ class HillClimber {
         restart = true;
         result.used_restart = true;
         Branch best = branches[static_cast<size_t>(best_branch(branches))];
+        if (straighten(best, allowed_, result)) {
+          branches[0] = std::move(best);
+          solved = 0;
+          break;
+        }
         result.n_thawed_charts += thaw_near_turning_points(best);
         result.n_dissolved_charts += dissolve_charts_at_turning_points(best);
         for (auto& branch : branches) {
@@ -120,6 +138,14 @@ class HillClimber {
                         std::max(static_cast<double>(result.iterations) / options_.max_iterations,
                                  1.0 - static_cast<double>(min_tp) / initial_tp));
     }
+    if (solved < 0) {
+      // Out of time or iterations: the best labelling seen (the search may have wandered off
+      // it), straightened with the frozen charts released.
+      const int best = best_branch(branches);
+      if (best_seen_ && better(*best_seen_, branches[static_cast<size_t>(best)]))
+        branches[static_cast<size_t>(best)] = *best_seen_;
+      if (straighten(branches[static_cast<size_t>(best)], {}, result)) solved = best;
+    }
     const int chosen = solved >= 0 ? solved : best_branch(branches);
     result.labels = branches[static_cast<size_t>(chosen)].labels;
     result.converged = solved >= 0;
@@ -137,10 +163,45 @@ class HillClimber {
     branch.valid = branch.analysis.valid();
   }
 
+  /// Valid first, then fewer turning points.
+  static bool better(const Branch& x, const Branch& y) {
+    return std::pair(!x.valid, x.n_turning_points) < std::pair(!y.valid, y.n_turning_points);
+  }
+
+  /// Keeps a copy of the best labelling of the search so far.
+  void remember_if_best(const std::vector<Branch>& branches) {
+    const Branch& best = branches[static_cast<size_t>(best_branch(branches))];
+    if (!best_seen_ || better(best, *best_seen_)) best_seen_ = best;
+  }
+
+  /// Straightens a copy of the best branch; if that beats every branch (`min_tp` turning
+  /// points), every branch continues from it. Returns true when it did.
+  bool straighten_into_all(std::vector<Branch>& branches, HillClimbingResult& result, int min_tp) const {
+    Branch candidate = branches[static_cast<size_t>(best_branch(branches))];
+    if (!candidate.valid) return false;
+    straighten(candidate, allowed_, result);
+    if (candidate.n_turning_points >= min_tp) return false;
+    for (auto& branch : branches) branch = candidate;
+    return true;
+  }
+
+  /// Straightens the boundaries of a valid branch that still has turning points (faces
+  /// barred by `allowed` stay). Returns true when the branch is solved.
+  bool straighten(Branch& branch, const std::vector<std::uint8_t>& allowed, HillClimbingResult& result) const {
+    if (!options_.straighten_boundaries || !branch.valid || branch.n_turning_points == 0) return branch.solved();
+    const auto stats = straighten_turning_points(mesh_, adjacency_, problem_, branch.labels, allowed,
+                                                 options_.turning_points, options_.straightening);
+    result.n_straightened += stats.turning_points_before - stats.turning_points_after;
+    logger().debug("straightening: {} -> {} turning points ({} of {} moves kept)", stats.turning_points_before,
+                   stats.turning_points_after, stats.moves_kept, stats.moves_tried);
+    evaluate(branch);
+    return branch.solved();
+  }
+
   /// Biases the fidelity around every active turning point and re-cuts there.
   void step(Branch& branch, int b) const {
     const int axis = kBranchAxis[static_cast<size_t>(b)];
-    const double delta = kBranchSign[static_cast<size_t>(b)] * options_.bias_delta;
+    const double delta = kBranchSign[static_cast<size_t>(b)] * options_.bias_delta * bias_scale_;
     std::vector<int> near, region;
     std::vector<char> in_region(static_cast<size_t>(mesh_.n_faces()), 0);
     for (const auto& m : branch.monotonicity)
@@ -149,7 +210,7 @@ class HillClimber {
         locator_.faces_near(mesh_.vertex(v), radius_, near);
         for (int f : near)
           for (int l : {2 * axis, 2 * axis + 1})
-            branch.bias(f, l) = std::clamp(branch.bias(f, l) + delta, -options_.max_bias, options_.max_bias);
+            branch.bias(f, l) = std::clamp(branch.bias(f, l) + delta, -max_bias_, max_bias_);
         near.clear();
         locator_.faces_near(mesh_.vertex(v), 2.0 * radius_, near);
         for (int f : near)
@@ -416,11 +477,8 @@ class HillClimber {
   /// Valid first, then fewest turning points; ties to the lower branch.
   static int best_branch(const std::vector<Branch>& branches) {
     int best = 0;
-    for (int b = 1; b < kNumBranches; ++b) {
-      const auto& x = branches[static_cast<size_t>(b)];
-      const auto& y = branches[static_cast<size_t>(best)];
-      if (std::pair(!x.valid, x.n_turning_points) < std::pair(!y.valid, y.n_turning_points)) best = b;
-    }
+    for (int b = 1; b < kNumBranches; ++b)
+      if (better(branches[static_cast<size_t>(b)], branches[static_cast<size_t>(best)])) best = b;
     return best;
   }
 
@@ -429,6 +487,8 @@ class HillClimber {
   const PolycubeEnergy& problem_;
   const HillClimbingOptions& options_;
   double radius_;
+  double bias_scale_;  ///< max(1, c / 3): biases in units of the energy's scale
+  double max_bias_;
   FaceLocator locator_;
   Eigen::VectorXd face_areas_;
   double mean_edge_length_;
@@ -436,6 +496,7 @@ class HillClimber {
   std::vector<std::uint8_t> frozen_;
   int previous_charts_ = 0;
   std::vector<FrozenChart> frozen_charts_;
+  std::optional<Branch> best_seen_;
 };
 
 }  // namespace

@@ -6,4 +6,5 @@ set(POLYCUT_LABELING_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/labeling_constraints.cpp
   ${CMAKE_CURRENT_LIST_DIR}/validity_repair.cpp
   ${CMAKE_CURRENT_LIST_DIR}/hill_climbing.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/boundary_straightening.cpp
   ${CMAKE_CURRENT_LIST_DIR}/polycut_labeling.cpp)

@@ -72,9 +72,12 @@ TEST(PolycutLabeling, hill_climbing_resolves_a_hook_with_turning_points) {
     if (c[0] == 0 && hook.count({c[1], c[2]})) start(f) = 2;
   }
   ASSERT_GT(summarize_labeling(cube.mesh, start).n_turning_points, 0);
-  const auto r = refine_polycube_labeling(cube.mesh, start);
+  PolycubeLabelingOptions thesis_search;  // the thesis' search alone, no straightening
+  thesis_search.hill_climbing.straighten_boundaries = false;
+  const auto r = refine_polycube_labeling(cube.mesh, start, thesis_search);
   expect_valid_and_monotone(r);
   EXPECT_GT(r.initial.n_turning_points, 0);
+  EXPECT_GT(r.hill_climbing.iterations, 0);
 }
 
 TEST(PolycutLabeling, too_coarse_mesh_is_refined) {

@@ -13,6 +13,9 @@ Eigen::MatrixX3d face_normals(const TriMesh& mesh);
 /// #F face areas.
 Eigen::VectorXd face_areas(const TriMesh& mesh);
 
+/// #F x 3 face centroids (mean of the three corners).
+Eigen::MatrixX3d face_centroids(const TriMesh& mesh);
+
 /// #V x 3 unit vertex normals, area-weighted average of the incident face normals.
 Eigen::MatrixX3d vertex_normals(const TriMesh& mesh);
 

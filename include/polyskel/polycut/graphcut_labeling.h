@@ -48,6 +48,8 @@ class PolycubeEnergy {
   /// Area weight of each face (1 when not area-weighted).
   [[nodiscard]] const Eigen::VectorXd& face_weights() const { return face_weights_; }
   [[nodiscard]] const Eigen::MatrixX3d& normals() const { return normals_; }
+  /// c of Eq. 2.1.
+  [[nodiscard]] double compactness() const { return compactness_; }
 
   /// The energy with an additive bias on the fidelity (#F x 6, may be empty) and per-face
   /// allowed-label masks (bit l set = label l allowed; empty = all allowed).
@@ -59,6 +61,7 @@ class PolycubeEnergy {
 
  private:
   Eigen::MatrixX3d normals_;
+  double compactness_ = 0.0;
   Eigen::VectorXd face_weights_;
   Eigen::Matrix<double, Eigen::Dynamic, 6> fidelity_;
   std::shared_ptr<const LabelingEnergy::Pairs> pairs_;

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "polyskel/core/progress.h"
+#include "polyskel/polycut/boundary_straightening.h"
 #include "polyskel/polycut/chart_analysis.h"
 #include "polyskel/polycut/graphcut_labeling.h"
 #include "polyskel/polycut/turning_points.h"
@@ -43,11 +44,23 @@ struct HillClimbingOptions {
   /// Beyond the thesis: the accumulated bias of a face is clamped to [-max_bias, max_bias],
   /// the range of the fidelity term itself, so that a turning point that resists does not
   /// end up drowning the compactness term (which would shatter the region into slivers).
+  /// For c > 3, delta and max_bias are multiplied by c / 3: E / (c / 3) is the energy at c = 3
+  /// with a weaker fidelity, so the bias keeps its meaning against the compactness
+  /// (measured: the bunny at c = 17 stalled at one turning point with unscaled biases).
   double max_bias = 1.0;
   /// Beyond the thesis: charts narrower than this many mean edge lengths (2 area / perimeter)
   /// are never frozen; see HillClimber::is_sliver. 0 freezes every good chart, as the thesis.
   double min_frozen_width_edges = 2.0;
   TurningPointOptions turning_points;  ///< monotonicity detector
+  /// Beyond the thesis: at the start, on a stall and at the end, the best branch's turning
+  /// points are straightened away (boundary_straightening.h). Off: the thesis' search alone.
+  bool straighten_boundaries = true;
+  /// ... and every this many iterations, on a copy of the best branch that every branch
+  /// continues from when it has fewer turning points than all (0: only on stalls; measured
+  /// on the unconverged shared models, every 10 iterations was not better and slowed the
+  /// search down).
+  int straighten_every = 0;
+  BoundaryStraighteningOptions straightening;
 };
 
 struct HillClimbingResult {
@@ -59,6 +72,7 @@ struct HillClimbingResult {
   int n_thawed_charts = 0;     ///< frozen charts released again after stalls (auto strategy)
   int n_dissolved_charts = 0;  ///< small charts at stubborn turning points merged away (auto)
   bool used_restart = false;   ///< the restartable strategy ran
+  int n_straightened = 0;      ///< turning points removed by boundary straightening
   std::string stop_reason;
 };
 
