@@ -169,7 +169,7 @@ std::vector<std::uint8_t> consistent_voxels(const VoxelGrid& g, int min_views, d
   return strong;
 }
 
-Forest org_forest(const VoxelGrid& g, const std::vector<std::uint8_t>& strong) {
+Forest org_forest(const VoxelGrid& g, const std::vector<std::uint8_t>& strong, const std::vector<float>& depth2) {
   Forest forest;
   forest.compact.assign(g.size(), -1);
   for (std::size_t i = 0; i < g.size(); ++i)
@@ -181,10 +181,16 @@ Forest org_forest(const VoxelGrid& g, const std::vector<std::uint8_t>& strong) {
   forest.parent.assign(static_cast<std::size_t>(n), -1);
   std::vector<int> order(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) order[static_cast<std::size_t>(i)] = i;
-  // Priority: distinct voting pairs first (consistency across views, §5.1), then votes.
+  // Priority: distinct voting pairs first (consistency across views, §5.1), then votes. Voxels
+  // that are not consistent only connect consistent regions (§5.1.3); among them the deeper
+  // inside the hull goes first, so connectors run through the middle of a part. (With one
+  // priority for all of them, ties went by voxel index and connectors crept along the hull
+  // boundary in scan order, becoming long branches on the surface.) Squared distances between
+  // voxel centres are integers, far below 2^32: every consistent voxel outranks every connector.
   const auto votes = [&](int c) {
     const auto v = static_cast<std::size_t>(forest.voxel[static_cast<std::size_t>(c)]);
-    return strong[v] ? (static_cast<std::uint64_t>(g.views[v]) << 32) | g.votes[v] : std::uint64_t{0};
+    return strong[v] ? (static_cast<std::uint64_t>(g.views[v]) << 32) | g.votes[v]
+                     : static_cast<std::uint64_t>(std::lround(depth2[v]));
   };
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return votes(a) > votes(b); });
   // Max-heap on (priority, -id): the most voted boundary voxel first, ties to the lowest id.
@@ -333,25 +339,40 @@ bool zones_meet(const WorkGraph& w, int a, int b, double scale) {
 // --- Perceptual core extraction (§5.1.4) --------------------------------------------------------
 
 int perceptual_core(WorkGraph& w, double scale) {
+  // Terminal branches are tested one at a time, shortest first, and the branches that meet at a
+  // joint are queued again whenever that joint loses a branch (they may now run through it to a
+  // farther joint). Pruning every failing branch of a whole pass at once whittled real parts away
+  // from the tip: a spur half-way down a leg makes a joint, the leg's tip segment is then a short
+  // terminal branch that fails the test in the same pass as the spur, and so on up the leg.
+  // (Least-protruding-first was tried too: it kept the corner forks of square ends, 6 leaves on
+  // the three-armed star.)
+  const auto branch = [&](int leaf) { return w.walk(leaf, w.adj[static_cast<std::size_t>(leaf)][0]); };
+  using Entry = std::pair<std::size_t, int>;  // (branch length, leaf): shortest first
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+  const auto push_leaf = [&](int leaf) {
+    if (!w.alive[static_cast<std::size_t>(leaf)] || w.degree(leaf) != 1) return;
+    const std::vector<int> path = branch(leaf);
+    if (w.degree(path.back()) >= 3) heap.emplace(path.size(), leaf);
+  };
+  for (int v = 0; v < w.size(); ++v) push_leaf(v);
   int pruned = 0;
-  for (bool changed = true; changed;) {
-    changed = false;
-    std::vector<std::pair<int, int>> leaves;  // (branch length, leaf)
-    for (int v = 0; v < w.size(); ++v)
-      if (w.alive[static_cast<std::size_t>(v)] && w.degree(v) == 1)
-        leaves.emplace_back(static_cast<int>(w.walk(v, w.adj[static_cast<std::size_t>(v)][0]).size()), v);
-    std::sort(leaves.begin(), leaves.end());  // shortest branches first
-    for (const auto& [len, leaf] : leaves) {
-      if (!w.alive[static_cast<std::size_t>(leaf)] || w.degree(leaf) != 1) continue;
-      const std::vector<int> path = w.walk(leaf, w.adj[static_cast<std::size_t>(leaf)][0]);
-      const int joint = path.back();
-      if (w.degree(joint) < 3) continue;  // the whole component is one branch: keep it
-      if (!zones_meet(w, leaf, joint, scale)) continue;  // the end point stands out: significant
-      w.kill(leaf, joint);
-      for (std::size_t k = 0; k + 1 < path.size(); ++k) w.kill(path[k], joint);
-      ++pruned;
-      changed = true;
+  while (!heap.empty()) {
+    const auto [length, leaf] = heap.top();
+    heap.pop();
+    if (!w.alive[static_cast<std::size_t>(leaf)] || w.degree(leaf) != 1) continue;
+    const std::vector<int> path = branch(leaf);
+    const int joint = path.back();
+    if (w.degree(joint) < 3) continue;  // the whole component is one branch: keep it
+    if (path.size() != length) {        // the branch grew since it was queued
+      heap.emplace(path.size(), leaf);
+      continue;
     }
+    // The end point stands out: significant (queued again if its joint loses a branch).
+    if (!zones_meet(w, leaf, joint, scale)) continue;
+    w.kill(leaf, joint);
+    for (std::size_t k = 0; k + 1 < path.size(); ++k) w.kill(path[k], joint);
+    ++pruned;
+    for (const int n : w.adj[static_cast<std::size_t>(joint)]) push_leaf(w.walk(joint, n).back());
   }
   return pruned;
 }
@@ -787,9 +808,8 @@ SkeletonGraph voxel_skeleton(const VoxelGrid& grid, const TopologyParams& params
   Timer timer;
   const double zone_scale = params.zone_scale;
   const std::vector<std::uint8_t> strong = consistent_voxels(grid, params.min_views, zone_scale);
-  const Forest forest = org_forest(grid, strong);
-  std::vector<float> hull_d2;
-  if (params.hull_radii) hull_d2 = hull_distance2(grid);
+  const std::vector<float> hull_d2 = hull_distance2(grid);
+  const Forest forest = org_forest(grid, strong, hull_d2);
   WorkGraph w = tree_graph(grid, forest, strong, params.hull_radii ? &hull_d2 : nullptr);
   w.tolerance = std::sqrt(3.0) * grid.h;
   prune_weak_leaves(w, params.min_views);
