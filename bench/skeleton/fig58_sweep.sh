@@ -8,6 +8,9 @@ build=$1; out=$2; runs=${3:-3}
 mesh=${4:-$(dirname "$0")/../../../shared/data/skeleton/horse_cyberware.off}
 eval=$(dirname "$0")/../../../shared/tools/skel_eval.py
 mkdir -p "$out"
+# The diagonal only (--mesh would also run the slow inside test on every skeleton).
+diag=$(/usr/bin/python3 -c "import sys; sys.path.insert(0, '$(dirname "$eval")'); import skel_eval as se, numpy as np
+V, _ = se.read_mesh('$mesh'); print(np.linalg.norm(V.max(0) - V.min(0)))")
 skel() {  # res grid -> median seconds
   local t=()
   for ((k = 0; k < runs; ++k)); do
@@ -24,7 +27,7 @@ for res in 256 512 1024; do
   for grid in 64 128 256; do
     if [[ $res == 1024 && $grid == 256 ]]; then t=$(cat "$out/finest.time"); h=0; else
       t=$(skel $res $grid)
-      h=$(/usr/bin/python3 "$eval" "$out/r${res}_g$grid.skel" "$out/r1024_g256.skel" --mesh "$mesh" |
+      h=$(/usr/bin/python3 "$eval" "$out/r${res}_g$grid.skel" "$out/r1024_g256.skel" --diag "$diag" |
           /usr/bin/python3 -c "import json, sys; print('%.2f' % (100 * json.load(sys.stdin)['hausdorff']))")
     fi
     row+=" | $(printf '%.2f' "$t") s, $h%"
