@@ -241,6 +241,10 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   command->add_option("--max-seconds", hc.max_seconds, "hill-climbing time cap")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  command->add_flag("--no-straightening{false}", hc.straighten_boundaries,
+                    "the thesis' hill climbing alone, without boundary straightening");
+  command->add_flag("--straighten-steps", hc.straighten_in_steps,
+                    "experimental: light straightening after every hill-climbing step");
   command->add_option("--hex-size", a->volume.quantization.hex_size,
                       "hex edge length in input units (0: from --hex-count)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();

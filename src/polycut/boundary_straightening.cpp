@@ -94,6 +94,7 @@ class Straightener {
     for (int v : boundary.vertices) on_boundary[static_cast<size_t>(v)] = 1;
     for (Move move : {Move::Straighten, Move::Recut, Move::ShrinkA, Move::ShrinkB, Move::Flip, Move::Dissolve})
       for (double radius : options_.radii_in_edges) {
+        if (move != Move::Straighten && !options_.corner_moves) break;
         auto in_move = [&](int f) {
           const int chart = state.analysis.chart_of_face(f);
           return move != Move::Straighten || chart == boundary.chart_a || chart == boundary.chart_b;

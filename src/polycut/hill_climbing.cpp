@@ -226,6 +226,15 @@ class HillClimber {
       repair_validity(mesh_, adjacency_, problem_, branch.labels, allowed_);
       evaluate(branch);
     }
+    if (options_.straighten_in_steps && branch.valid && branch.n_turning_points > 0) {
+      BoundaryStraighteningOptions light = options_.straightening;
+      light.corner_moves = false;
+      light.radii_in_edges = {3.0, 6.0};
+      light.compactness_factors = {3.0};
+      light.max_passes = 1;
+      straighten_turning_points(mesh_, adjacency_, problem_, branch.labels, allowed_, options_.turning_points, light);
+      evaluate(branch);
+    }
   }
 
   /// Is chart c valid with all-monotone boundaries (the freezing criterion)?

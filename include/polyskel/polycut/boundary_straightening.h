@@ -30,6 +30,9 @@ struct BoundaryStraighteningOptions {
   /// radius): larger pulls the boundary straighter and further from the fidelity optimum.
   std::vector<double> compactness_factors = {3.0, 10.0};
   int max_passes = 3;  ///< sweeps over the non-monotone boundaries while any move succeeds
+  /// Also the moves that re-cut every chart near the turning point (corners move, flips,
+  /// dissolving); false: only the two-chart straightening.
+  bool corner_moves = true;
 };
 
 struct BoundaryStraighteningResult {

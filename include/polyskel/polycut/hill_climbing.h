@@ -61,6 +61,10 @@ struct HillClimbingOptions {
   /// search down).
   int straighten_every = 0;
   BoundaryStraighteningOptions straightening;
+  /// Experimental: after each branch's re-cut, a light straightening (two-chart moves only,
+  /// radius 3 and 6 edges), since the re-cut at the plain compactness reverts straightened
+  /// boundaries to their wiggles.
+  bool straighten_in_steps = false;
 };
 
 struct HillClimbingResult {
