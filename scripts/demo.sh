@@ -10,9 +10,18 @@ echo "== polyskel demo on $model (outputs in $out/)"
 "$bin" info "$model"
 status=0
 
-echo "== PolyCube labelling (PolyCut, thesis ch. 2)"
-"$bin" polycube "$model" -o "$out/polycube" --stage labeling || status=$?
+echo "== PolyCut (thesis ch. 2): labelling, PolyCube, map and hex mesh"
+"$bin" polycube "$model" -o "$out/polycube" || status=$?
 ls "$out/polycube" 2>/dev/null | sed 's/^/   /'
+[ -f "$out/polycube/report.json" ] && python3 - "$out/polycube/report.json" <<'PY' || true
+import json, sys
+r = json.load(open(sys.argv[1])); p, h = r.get("polycube", {}), r.get("hex", {})
+if h:
+    print(f"   PolyCube: {p['charts']} charts, {p['flipped_triangles']} flipped triangles, {p['inverted_tets']} inverted tets,"
+          f" stretch {p['stretch']:.3f}")
+    print(f"   hex mesh: {h['hexes']} hexes, scaled Jacobian min {h['scaled_jacobian_min']:.3f} mean {h['scaled_jacobian_mean']:.3f},"
+          f" {h['inverted_hexes']} inverted")
+PY
 
 if "$bin" skeleton --help >/dev/null 2>&1; then
   echo "== Curve-skeleton (perception-based, thesis ch. 5)"

@@ -5,21 +5,11 @@
 
 #include <cmath>
 
+#include "polycut/detail/foldover_free_map.h"
+
 namespace polyskel::polycut {
 
 namespace {
-
-/// 2D coordinates of triangle (a, b, c) in its own plane: a at the origin, b on the x axis.
-Eigen::Matrix2d local_frame(const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 e1 = b - a, e2 = c - a;
-  const double l1 = e1.norm();
-  const Vec3 x = e1 / l1;
-  const Vec3 n = e1.cross(e2);
-  const Vec3 y = n.cross(e1).normalized();
-  Eigen::Matrix2d P;
-  P << l1, e2.dot(x), 0.0, e2.dot(y);
-  return P;  // columns: the two edge vectors
-}
 
 double triangle_area(const Vec3& a, const Vec3& b, const Vec3& c) { return 0.5 * (b - a).cross(c - a).norm(); }
 
@@ -48,7 +38,7 @@ MapDistortion map_distortion(const TriMesh& surface, const Eigen::MatrixX3d& map
       ++result.n_degenerate;
       continue;
     }
-    const Eigen::Matrix2d P = local_frame(a, b, c), Q = local_frame(pa, pb, pc);
+    const Eigen::Matrix2d P = detail::triangle_in_its_plane(a, b, c), Q = detail::triangle_in_its_plane(pa, pb, pc);
     const Eigen::Matrix2d J = Q * P.inverse();
     const Eigen::Vector2d s = Eigen::JacobiSVD<Eigen::Matrix2d>(J).singularValues();
     if (!(s(1) > 0.0)) {

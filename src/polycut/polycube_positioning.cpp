@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <unordered_map>
+#include <vector>
 
 #include "polycut/detail/deformation_engine.h"
 #include "polycut/detail/polycube_charts.h"
@@ -44,6 +47,77 @@ double planarity_residual(const Eigen::MatrixX3d& V, const detail::PolycubeChart
   return residual;
 }
 
+/// Order of the two corner planes of a chain (the PolyCube edge's end planes): sign * (z[last] -
+/// z[first]) >= gap keeps the PolyCube face on the side of the edge where its chart lies.
+struct PlaneOrder {
+  int first = 0, last = 0;
+  double sign = 1.0, gap = 0.0;
+};
+
+/// The order each chain needs, read on the (soft-planar) positions U: walking a chart's boundary
+/// with the chart on the left (its triangles are counter-clockwise seen along the label), the
+/// side of the chain where the chart's triangles lie fixes the walking direction along the
+/// chain's axis. Chains whose two charts disagree are left out.
+std::vector<PlaneOrder> chain_plane_orders(const TriMesh& surface, const detail::PolycubeCharts& charts,
+                                           const Eigen::MatrixX3d& U) {
+  std::unordered_map<long long, int> face_of_half_edge;
+  const long long n = surface.n_vertices();
+  for (int f = 0; f < surface.n_faces(); ++f)
+    for (int k = 0; k < 3; ++k) face_of_half_edge[surface.F(f, k) * n + surface.F(f, (k + 1) % 3)] = f;
+  std::vector<PlaneOrder> orders;
+  for (const detail::PolycubeChain& chain : detail::polycube_chains(surface.F, surface.n_vertices(), charts)) {
+    const std::vector<int>& path = chain.vertices;
+    const std::array<int, 2> axes{label_axis(charts.chart_label[static_cast<size_t>(chain.charts[0])]),
+                                  label_axis(charts.chart_label[static_cast<size_t>(chain.charts[1])])};
+    const int axis = 3 - axes[0] - axes[1];
+    const int first = charts.vertex_plane(path.front(), axis), last = charts.vertex_plane(path.back(), axis);
+    if (first < 0 || last < 0 || first == last) continue;
+    std::array<double, 2> sign{};
+    for (int side = 0; side < 2; ++side) {
+      const int chart = chain.charts[static_cast<size_t>(side)];
+      const int across = axes[static_cast<size_t>(1 - side)];  // the chain lies on a plane of this axis
+      const std::array<int, 2> uv = detail::chart_plane_axes(charts.chart_label[static_cast<size_t>(chart)]);
+      const double frame = uv[0] == axis ? 1.0 : -1.0;  // (u, v) = (chain axis, across) or (across, chain axis)
+      double sum = 0.0;
+      for (size_t k = 0; k + 1 < path.size(); ++k) {
+        for (const auto& [i, j, forward] : {std::tuple{path[k], path[k + 1], 1.0}, std::tuple{path[k + 1], path[k], -1.0}}) {
+          const auto it = face_of_half_edge.find(i * n + j);
+          if (it == face_of_half_edge.end() || charts.chart_of_face(it->second) != chart) continue;
+          int w = surface.F(it->second, 0);
+          for (int c = 0; c < 3; ++c)
+            if (surface.F(it->second, c) != i && surface.F(it->second, c) != j) w = surface.F(it->second, c);
+          sum += forward * frame * (U(w, across) - 0.5 * (U(i, across) + U(j, across)));
+        }
+      }
+      sign[static_cast<size_t>(side)] = sum > 0.0 ? 1.0 : (sum < 0.0 ? -1.0 : 0.0);
+    }
+    if (sign[0] == 0.0 || sign[0] != sign[1]) continue;
+    double length = 0.0;
+    for (size_t k = 0; k + 1 < path.size(); ++k) length += (U.row(path[k + 1]) - U.row(path[k])).norm();
+    orders.push_back({first, last, sign[0], 0.25 * length});
+  }
+  return orders;
+}
+
+/// Moves the plane coordinates as little as possible (cyclic projections onto each violated
+/// order, both planes moving half-way) until every order holds. Returns the orders violated first.
+int enforce_plane_orders(const std::vector<PlaneOrder>& orders, Eigen::VectorXd& z) {
+  int n_violated = 0;
+  for (const PlaneOrder& o : orders) n_violated += o.sign * (z(o.last) - z(o.first)) < o.gap ? 1 : 0;
+  for (int sweep = 0; sweep < 1000; ++sweep) {
+    bool changed = false;
+    for (const PlaneOrder& o : orders) {
+      const double violation = o.gap - o.sign * (z(o.last) - z(o.first));
+      if (violation <= 1e-12 * std::max(1.0, o.gap)) continue;
+      z(o.last) += 0.5 * o.sign * violation;
+      z(o.first) -= 0.5 * o.sign * violation;
+      changed = true;
+    }
+    if (!changed) break;
+  }
+  return n_violated;
+}
+
 }  // namespace
 
 PolycubePositioningResult position_polycube(const TriMesh& surface, const TetMeshingResult& volume,
@@ -65,9 +139,18 @@ PolycubePositioningResult position_polycube(const TriMesh& surface, const TetMes
   for (int i = 0; i < options.n_soft_iterations; ++i, advance())
     U = engine.solve_soft_planar(U, engine.rotations(U), options.soft_planarity_weight);
   result.normal_deviation_soft_deg = detail::normal_deviation(U, surface.F, labeling).mean_deg;
+  const Eigen::MatrixX3d soft = U;
   Eigen::VectorXd plane_coordinates;
   for (int i = 0; i < options.n_hard_iterations; ++i, advance())
     U = engine.solve_hard_planar(U, engine.rotations(U), &plane_coordinates);
+  if (options.enforce_plane_order) {
+    // The hard solve does not order the planes: a small face can come out mirrored (its two
+    // bounding planes swapped), which no embedding of its chart can repair.
+    result.n_plane_orders_violated = enforce_plane_orders(chain_plane_orders(surface, charts, soft), plane_coordinates);
+    for (int v = 0; v < surface.n_vertices(); ++v)
+      for (int axis = 0; axis < 3; ++axis)
+        if (charts.vertex_plane(v, axis) >= 0) U(v, axis) = plane_coordinates(charts.vertex_plane(v, axis));
+  }
 
   result.V = std::move(U);
   result.chart_of_face = charts.chart_of_face;
@@ -87,10 +170,10 @@ PolycubePositioningResult position_polycube(const TriMesh& surface, const TetMes
   result.n_inverted_tets_before_untangling = untangling.n_inverted_before;
   result.n_inverted_tets = count_inverted_tets(result.V, volume.tets.T);
   logger().debug("positioning: normal deviation {:.2f} -> {:.2f} -> {:.2f} deg, inverted tets {} -> {} "
-                 "({} untangling sweeps), {} flipped faces",
+                 "({} untangling sweeps), {} flipped faces, {} plane orders enforced",
                  result.normal_deviation_input_deg, result.normal_deviation_deformed_deg,
                  result.normal_deviation_soft_deg, untangling.n_inverted_before, result.n_inverted_tets,
-                 untangling.n_sweeps, result.n_flipped_faces);
+                 untangling.n_sweeps, result.n_flipped_faces, result.n_plane_orders_violated);
   return result;
 }
 

@@ -15,12 +15,17 @@ void PolycubeVolumeOptions::validate() const {
   hex_meshing.validate();
 }
 
-PolycubeVolumeResult run_polycube_volume(const TriMesh& surface, const Labeling& labeling,
+PolycubeVolumeResult run_polycube_volume(const TriMesh& input_surface, const Labeling& input_labeling,
                                          const PolycubeVolumeOptions& options, const ProgressCallback& progress) {
   options.validate();
   PolycubeVolumeResult result;
   Timer timer;
   report_progress(progress, "tet meshing", 0.0);
+  result.surface = input_surface;
+  result.labeling = input_labeling;
+  result.n_split_chords = split_chart_chords(result.surface, result.labeling);
+  const TriMesh& surface = result.surface;
+  const Labeling& labeling = result.labeling;
   const TetMeshingResult volume = tetrahedralize_interior(surface, options.tet_meshing);
   result.times.emplace_back("tet meshing", timer.seconds());
 
@@ -54,6 +59,7 @@ PolycubeVolumeResult run_polycube_volume(const TriMesh& surface, const Labeling&
   result.planarity_residual_rel = diagonal > 0.0 ? map.planarity_residual / diagonal : 0.0;
   result.n_inverted_tets = map.n_inverted_tets;
   result.n_flipped_faces = map.n_flipped_faces;
+  result.n_flipped_faces_initial = map.n_flipped_faces_initial;
   result.normal_deviation_input_deg = positioned.normal_deviation_input_deg;
   result.normal_deviation_deformed_deg = positioned.normal_deviation_deformed_deg;
   result.normal_deviation_soft_deg = positioned.normal_deviation_soft_deg;
@@ -68,6 +74,9 @@ PolycubeVolumeResult run_polycube_volume(const TriMesh& surface, const Labeling&
   report_progress(progress, "hex meshing", 0.0);
   result.hex = build_hex_mesh(result.tets, result.quantized.V, surface.n_vertices(), options.hex_meshing);
   result.times.emplace_back("hex meshing", timer.seconds());
+  timer.reset();
+  result.hex_smoothing = smooth_hex_mesh(result.hex.hexes, result.hex.boundary_quads, options.hex_smoothing);
+  result.times.emplace_back("hex smoothing", timer.seconds());
   timer.reset();
   result.hex_scaled_jacobian = hex_scaled_jacobians(result.hex.hexes);
   result.hex_quality = scaled_jacobian_stats(result.hex_scaled_jacobian);

@@ -15,10 +15,13 @@ file(WRITE ${PC_DIR}/bad_index.obj "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n")
 file(WRITE ${PC_DIR}/pinched.obj "${box_v}v 2 1 1\nv 2 2 1\nv 1 2 1\nv 1 1 2\nv 2 1 2\nv 2 2 2\nv 1 2 2\n${box_f}f 7 10 9\nf 7 11 10\nf 12 13 14\nf 12 14 15\nf 7 9 13\nf 7 13 12\nf 9 10 14\nf 9 14 13\nf 10 11 15\nf 10 15 14\nf 11 7 12\nf 11 12 15\n")
 file(WRITE ${PC_DIR}/box_labels_bad.txt "0\n1\n7\n")
 
-polyskel_add_cli_test(NAME polycube_box ARGS polycube ${PC_DIR}/box.obj -o ${PC_DIR}/out_box --json
+polyskel_add_cli_test(NAME polycube_box ARGS polycube ${PC_DIR}/box.obj -o ${PC_DIR}/out_box --json --stage labeling
                       PASS_REGEX "\"converged\": true")
 polyskel_add_cli_test(NAME polycube_spot ARGS polycube ${PROJECT_SOURCE_DIR}/data/spot.obj -o ${PC_DIR}/out_spot
-                      PASS_REGEX "valid and monotone")
+                      --stage labeling PASS_REGEX "valid and monotone")
+# The default stage is the whole pipeline: labelling, PolyCube, map, hex mesh (hex.mesh written).
+polyskel_add_cli_test(NAME polycube_box_hex ARGS polycube ${PC_DIR}/box.obj -o ${PC_DIR}/out_box_hex --json
+                      --hex-count 300 PASS_REGEX "\"inverted_hexes\": 0,")
 polyskel_add_cli_test(NAME check_box_labeling ARGS check ${PC_DIR}/box.obj ${PC_DIR}/out_box/labeling.txt --json
                       PASS_REGEX "\"valid\": true")
 set_tests_properties(cli_check_box_labeling PROPERTIES DEPENDS cli_polycube_box)

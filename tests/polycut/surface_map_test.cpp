@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "polycut/volume_test_support.h"
+#include "polyskel/geometry/mesh_measures.h"
+#include "polyskel/polycut/map_distortion.h"
 
 namespace polyskel::polycut {
 namespace {
@@ -28,6 +30,25 @@ TEST_P(SurfaceMapOnShape, maps_onto_the_polycube_without_flips) {
   // Corners do not move: they are where their three planes meet.
   for (int v = 0; v < shape.mesh.n_vertices(); ++v)
     for (int axis = 0; axis < 3; ++axis) EXPECT_TRUE(std::isfinite(map.V(v, axis)));
+}
+
+TEST(SurfaceMap, improvement_lowers_the_distortion_and_keeps_the_map_flip_free) {
+  const test::VolumeTestShape shape = test::volume_test_shapes()[4];  // rounded box: curved charts
+  const Labeling labeling = test::closest_axis_labeling(shape.mesh);
+  const TetMeshingResult volume = tetrahedralize_interior(shape.mesh);
+  const PolycubePositioningResult positioned = position_polycube(shape.mesh, volume, labeling);
+  SurfaceMapOptions initial_only;
+  initial_only.improve_map = false;
+  const SurfaceMapResult initial = map_to_polycube(shape.mesh, volume, labeling, positioned, initial_only);
+  const SurfaceMapResult improved = map_to_polycube(shape.mesh, volume, labeling, positioned);
+  EXPECT_EQ(improved.n_flipped_faces, 0);
+  EXPECT_EQ(improved.n_inverted_tets, 0);
+  const MapDistortion before = map_distortion(shape.mesh, initial.V.topRows(shape.mesh.n_vertices()));
+  const MapDistortion after = map_distortion(shape.mesh, improved.V.topRows(shape.mesh.n_vertices()));
+  EXPECT_LT(after.angle, before.angle);
+  EXPECT_GT(after.stretch, before.stretch);
+  // Sliding keeps chart vertices on their planes.
+  EXPECT_LE(improved.planarity_residual, kPlanarityTolerance * geometry::bounding_box(shape.mesh.V).diagonal());
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, SurfaceMapOnShape, ::testing::Range(0, 5),

@@ -26,6 +26,23 @@ struct MapDistortion {
   int n_degenerate = 0;  ///< triangles of zero area on either side or flipped (excluded; counted)
 };
 
+/// Parameters of the foldover-free distortion energy that the map improvement minimises (V. Garanzha
+/// et al., "Foldover-free maps in 50 lines of code", ACM TOG 40(4), 2021): per simplex, with J the
+/// map's Jacobian and d the dimension, (1 - theta) tr(J^T J) / chi^(2/d) + theta (det J^2 + 1) / chi,
+/// chi = (det J + sqrt(eps^2 + det J^2)) / 2, eps decreasing to ~0 as the map untangles
+/// (surface_map.h, hex_smoothing.h).
+struct MapEnergyOptions {
+  double theta = 0.5;              ///< weight of the area/volume term against the shape term
+  int max_outer_iterations = 40;   ///< eps updates
+  int max_lbfgs_iterations = 200;  ///< L-BFGS iterations per eps
+  int lbfgs_memory = 10;
+  double relative_tolerance = 1e-5;  ///< energy change that ends the untangled iterations
+  int max_untangled_iterations = 40;
+  /// Stop when this many eps updates in a row did not lower the number of inverted simplices
+  /// (those resting on fixed, folded vertices cannot be untangled).
+  int stall_iterations = 10;
+};
+
 /// `mapped`: positions of `surface`'s vertices under the map (same connectivity).
 MapDistortion map_distortion(const TriMesh& surface, const Eigen::MatrixX3d& mapped);
 

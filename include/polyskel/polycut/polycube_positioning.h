@@ -34,6 +34,11 @@ struct PolycubePositioningOptions {
   /// done only when no surface triangle is flipped (else the surface map re-solves the interior),
   /// and stopped after 12 sweeps without progress. Not in the thesis; the surface does not move.
   int max_untangle_sweeps = 200;
+  /// After the hard solve, the planes at the two ends of every PolyCube edge are put in the order
+  /// that keeps each adjacent face on its chart's side (read on the soft-planar solution), at
+  /// least a quarter of the edge's length apart, moving them as little as possible. Not in the
+  /// thesis: without it small faces come out mirrored (bunny: 12 charts folded).
+  bool enforce_plane_order = true;
   /// @throws InvalidInputError naming the field.
   void validate() const;
 };
@@ -52,6 +57,7 @@ struct PolycubePositioningResult {
   std::vector<PolycubePlane> planes;
   double planarity_residual = 0.0;     ///< max |coordinate - plane| over chart vertices (0 by construction)
   int n_inverted_tets = 0;             ///< signed volume <= 0 in the positioned mesh
+  int n_plane_orders_violated = 0;     ///< PolyCube edges whose end planes the hard solve misordered
   int n_inverted_tets_before_untangling = 0;  ///< the same right after the hard solve
   int n_flipped_faces = 0;             ///< surface triangles whose normal is not their label direction
   double normal_deviation_input_deg = 0.0;     ///< area-weighted mean angle normal vs label, input

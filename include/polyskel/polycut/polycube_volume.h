@@ -12,6 +12,7 @@
 #include "polyskel/core/timer.h"
 #include "polyskel/polycut/hex_meshing.h"
 #include "polyskel/polycut/hex_quality.h"
+#include "polyskel/polycut/hex_smoothing.h"
 #include "polyskel/polycut/map_distortion.h"
 #include "polyskel/polycut/surface_map.h"
 
@@ -23,6 +24,7 @@ struct PolycubeVolumeOptions {
   SurfaceMapOptions surface_map;
   PolycubeQuantizationOptions quantization;
   HexMeshingOptions hex_meshing;
+  HexSmoothingOptions hex_smoothing;
   /// false: stop after the PolyCube and its map (no quantisation, hex mesh nor hex metrics).
   bool build_hex_mesh = true;
   /// @throws InvalidInputError naming the field.
@@ -30,9 +32,12 @@ struct PolycubeVolumeOptions {
 };
 
 struct PolycubeVolumeResult {
-  TetMesh tets;              ///< tet mesh of the input interior (input surface vertices first)
+  TriMesh surface;           ///< the input with its chart chords split (split_chart_chords): same geometry
+  Labeling labeling;         ///< its labelling (the input's, split triangles keep their label)
+  int n_split_chords = 0;
+  TetMesh tets;              ///< tet mesh of the input interior (surface vertices first)
   TetMesh polycube_tets;     ///< the same tets at their PolyCube positions: the volumetric map
-  TriMesh polycube;          ///< the PolyCube surface: input connectivity, mapped positions
+  TriMesh polycube;          ///< the PolyCube surface: `surface` connectivity, mapped positions
   Eigen::VectorXi chart_of_face;
   std::vector<PolycubePlane> planes;
   int n_charts = 0;
@@ -42,6 +47,7 @@ struct PolycubeVolumeResult {
   double planarity_residual_rel = 0.0;   ///< max distance chart vertex - plane / input bbox diagonal
   int n_inverted_tets = 0;               ///< in polycube_tets
   int n_flipped_faces = 0;               ///< PolyCube triangles not facing their label direction
+  int n_flipped_faces_initial = 0;       ///< the same before the map improvement
   double normal_deviation_input_deg = 0.0;
   double normal_deviation_deformed_deg = 0.0;
   double normal_deviation_soft_deg = 0.0;
@@ -49,7 +55,8 @@ struct PolycubeVolumeResult {
   // Hex stage (build_hex_mesh):
   bool has_hex = false;
   PolycubeQuantizationResult quantized;  ///< grid-unit PolyCube (V), hex size, plane integers
-  HexMeshingResult hex;                  ///< the hex mesh on the input, its boundary quads
+  HexMeshingResult hex;                  ///< the hex mesh on the input (smoothed), its boundary quads
+  HexSmoothingStats hex_smoothing;
   Eigen::VectorXd hex_scaled_jacobian;   ///< per hex
   ScaledJacobianStats hex_quality;
   HausdorffDistance hausdorff;           ///< hex boundary vs input (absolute)

@@ -16,12 +16,24 @@
 /// (they then reproduce that embedding, so a concave face that was already embedded stays so)
 /// and on the input otherwise. Not yet done: the distortion-reducing map improvement of §2.5.
 
+#include "polyskel/polycut/map_distortion.h"
 #include "polyskel/polycut/polycube_positioning.h"
 
 namespace polyskel::polycut {
 
 struct SurfaceMapOptions {
-  /// Untangling sweeps for the volume after the surface moved (see PolycubePositioningOptions).
+  /// §2.5 map improvement: after the initial embedding, the surface map and then the volume map
+  /// minimise a foldover-free distortion energy (untangling what the embedding folded).
+  bool improve_map = true;
+  /// Chart-boundary vertices slide along their PolyCube edge during the improvement (§2.5:
+  /// "vertices ... are allowed to slide"); corners stay.
+  bool slide_on_edges = true;
+  /// Surface: shape (conformal) term dominant, as for parameterisations.
+  MapEnergyOptions surface_energy{.theta = 0.1};
+  /// Volume: shape and volume terms balanced.
+  MapEnergyOptions volume_energy{.theta = 0.5};
+  /// Untangling sweeps for the volume after the surface moved (see PolycubePositioningOptions);
+  /// only used for tets still inverted after the improvement.
   int max_untangle_sweeps = 200;
   /// @throws InvalidInputError naming the field.
   void validate() const;
@@ -30,12 +42,23 @@ struct SurfaceMapOptions {
 struct SurfaceMapResult {
   Eigen::MatrixX3d V;            ///< all tet vertices; the first #surface rows are the PolyCube surface
   int n_flipped_faces = 0;       ///< surface triangles not facing their label direction (or flat)
+  int n_flipped_faces_initial = 0;  ///< the same after the initial embedding, before the improvement
   int n_inverted_tets = 0;       ///< after untangling
   int n_inverted_tets_before_untangling = 0;
   int n_polycube_edges = 0;      ///< chart boundary chains mapped by arc length
   int n_degenerate_polycube_edges = 0;  ///< chains whose corners coincide (zero length)
   double planarity_residual = 0.0;      ///< max distance of a chart vertex to its plane (0 by construction)
 };
+
+/// Splits at its midpoint every edge inside a chart whose two endpoints lie on chart boundaries
+/// (a chord), until none is left; the new triangles keep their label, the geometry is unchanged.
+/// Why: a chord's endpoints are placed on the PolyCube face's boundary, so when they are on one
+/// PolyCube edge the triangles between the chord and that edge are flat whatever the embedding,
+/// and elsewhere the chord is a straight segment that may leave a concave face. After the split
+/// every triangle has a vertex free to move inside its face. Call before tet meshing.
+/// Returns the number of edges split.
+/// @throws InvalidInputError when the labelling has the wrong size or values.
+int split_chart_chords(TriMesh& surface, Labeling& labeling);
 
 /// Maps `surface` onto the PolyCube of `positioned` (position_polycube's result on the same inputs).
 /// @throws InvalidInputError on mismatched inputs; SolverError when a solve fails.

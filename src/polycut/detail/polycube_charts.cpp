@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <map>
 #include <numeric>
 
 #include "polyskel/core/error.h"
@@ -108,6 +110,50 @@ PolycubeCharts analyse_polycube_charts(const Eigen::MatrixX3i& F, int n_vertices
     for (int k = 0; k < 3; ++k) charts.vertex_plane(F(f, k), label_axis(labeling(f))) = plane;
   }
   return charts;
+}
+
+std::array<int, 2> chart_plane_axes(int label) {
+  const int axis = label_axis(label);
+  const bool positive = label_direction(label)(axis) > 0.0;
+  const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+  return positive ? std::array<int, 2>{u, v} : std::array<int, 2>{v, u};
+}
+
+std::vector<PolycubeChain> polycube_chains(const Eigen::MatrixX3i& F, int n_vertices, const PolycubeCharts& charts) {
+  TriMesh mesh;
+  mesh.F = F;
+  mesh.V = Eigen::MatrixX3d::Zero(n_vertices, 3);
+  const geometry::MeshAdjacency adjacency = geometry::build_adjacency(mesh);
+  std::map<std::pair<int, int>, std::map<int, std::vector<int>>> chain_graph;  // chart pair -> vertex -> neighbours
+  for (int e = 0; e < adjacency.n_edges(); ++e) {
+    const auto faces = adjacency.edge_faces.row(e);
+    if (faces.size() != 2) continue;
+    const int c1 = charts.chart_of_face(faces[0]), c2 = charts.chart_of_face(faces[1]);
+    if (c1 == c2) continue;
+    auto& graph = chain_graph[std::minmax(c1, c2)];
+    graph[adjacency.edges(e, 0)].push_back(adjacency.edges(e, 1));
+    graph[adjacency.edges(e, 1)].push_back(adjacency.edges(e, 0));
+  }
+  std::vector<PolycubeChain> chains;
+  for (const auto& [pair, graph] : chain_graph) {
+    std::map<int, bool> visited;
+    for (const auto& [start, neighbours] : graph) {
+      if (neighbours.size() != 1 || visited[start]) continue;
+      PolycubeChain chain{{pair.first, pair.second}, {start}};
+      for (int previous = -1, current = start;;) {
+        const auto& next = graph.at(current);
+        const auto it = std::find_if(next.begin(), next.end(), [&](int w) { return w != previous; });
+        if (it == next.end()) break;
+        previous = current;
+        current = *it;
+        chain.vertices.push_back(current);
+        if (graph.at(current).size() != 2) break;  // the corner at the other end
+      }
+      for (int v : chain.vertices) visited[v] = true;
+      chains.push_back(std::move(chain));
+    }
+  }
+  return chains;
 }
 
 }  // namespace polyskel::polycut::detail

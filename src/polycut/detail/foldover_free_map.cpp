@@ -1,0 +1,302 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polycut/detail/foldover_free_map.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <limits>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+
+namespace polyskel::polycut::detail {
+
+namespace {
+
+/// chi(D, eps) = (D + sqrt(eps^2 + D^2)) / 2 without cancellation for D < 0, and d chi / d D.
+std::pair<double, double> chi(double det, double eps) {
+  const double root = std::sqrt(eps * eps + det * det);
+  const double value = det >= 0.0 ? 0.5 * (det + root) : 0.5 * eps * eps / (root - det);
+  return {value, root > 0.0 ? value / root : 0.5};
+}
+
+/// Derivative of det J with respect to J (the cofactor matrix).
+Eigen::Matrix2d cofactor(const Eigen::Matrix2d& J) {
+  Eigen::Matrix2d C;
+  C << J(1, 1), -J(1, 0), -J(0, 1), J(0, 0);
+  return C;
+}
+Eigen::Matrix3d cofactor(const Eigen::Matrix3d& J) {
+  Eigen::Matrix3d C;
+  C.col(0) = J.col(1).cross(J.col(2));
+  C.col(1) = J.col(2).cross(J.col(0));
+  C.col(2) = J.col(0).cross(J.col(1));
+  return C;
+}
+
+template <int D>
+class MapEnergy {
+ public:
+  using Matrix = Eigen::Matrix<double, D, D>;
+
+  MapEnergy(const std::vector<MapSimplex<D>>& simplices, const Eigen::Matrix<char, Eigen::Dynamic, 3>& free_mask,
+            Eigen::MatrixX3d& X, double theta)
+      : simplices_(simplices), X_(X), theta_(theta), index_(Eigen::MatrixX3i::Constant(X.rows(), 3, -1)) {
+    for (Eigen::Index v = 0; v < X.rows(); ++v)
+      for (int a = 0; a < 3; ++a)
+        if (free_mask(v, a) != 0) {
+          index_(v, a) = static_cast<int>(entries_.size());
+          entries_.emplace_back(static_cast<int>(v), a);
+        }
+    energy_.resize(simplices.size());
+    det_.resize(simplices.size());
+    gradient_.resize(simplices.size());
+  }
+
+  [[nodiscard]] int n_free() const { return static_cast<int>(entries_.size()); }
+  [[nodiscard]] Eigen::VectorXd get() const {
+    Eigen::VectorXd x(n_free());
+    for (int i = 0; i < n_free(); ++i) x(i) = X_(entries_[static_cast<size_t>(i)].first, entries_[static_cast<size_t>(i)].second);
+    return x;
+  }
+  void set(const Eigen::VectorXd& x) {
+    for (int i = 0; i < n_free(); ++i) X_(entries_[static_cast<size_t>(i)].first, entries_[static_cast<size_t>(i)].second) = x(i);
+  }
+
+  /// Determinants of every simplex's Jacobian at the current X.
+  [[nodiscard]] double min_det() {
+    tbb::parallel_for(size_t{0}, simplices_.size(), [&](size_t s) { det_[s] = jacobian(simplices_[s]).determinant(); });
+    return *std::min_element(det_.begin(), det_.end());
+  }
+  [[nodiscard]] int n_inverted() {
+    (void)min_det();
+    return n_inverted_at_last_determinants();
+  }
+  /// Inverted simplices at the determinants of the last min_det() or evaluate().
+  [[nodiscard]] int n_inverted_at_last_determinants() const {
+    return static_cast<int>(std::count_if(det_.begin(), det_.end(), [](double d) { return !(d > 0.0); }));
+  }
+
+  /// Energy at x (written into X) and its gradient over the free entries.
+  double evaluate(const Eigen::VectorXd& x, double eps, Eigen::VectorXd* gradient) {
+    set(x);
+    ++n_evaluations_;
+    tbb::parallel_for(size_t{0}, simplices_.size(), [&](size_t s) { evaluate_simplex(s, eps, gradient != nullptr); });
+    double energy = 0.0;
+    for (double e : energy_) energy += e;
+    if (gradient) {
+      gradient->setZero(n_free());
+      for (size_t s = 0; s < simplices_.size(); ++s) {
+        const MapSimplex<D>& simplex = simplices_[s];
+        const Matrix& G = gradient_[s];
+        for (int r = 0; r < D; ++r) {
+          const int axis = simplex.axes[static_cast<size_t>(r)];
+          double sum = 0.0;
+          for (int k = 0; k < D; ++k) {
+            sum += G(r, k);
+            const int i = index_(simplex.vertices[static_cast<size_t>(k + 1)], axis);
+            if (i >= 0) (*gradient)(i) += G(r, k);
+          }
+          const int i0 = index_(simplex.vertices[0], axis);
+          if (i0 >= 0) (*gradient)(i0) -= sum;
+        }
+      }
+    }
+    return energy;
+  }
+  [[nodiscard]] int n_evaluations() const { return n_evaluations_; }
+
+ private:
+  [[nodiscard]] Matrix jacobian(const MapSimplex<D>& simplex) const {
+    Matrix E;
+    const int v0 = simplex.vertices[0];
+    for (int k = 0; k < D; ++k)
+      for (int r = 0; r < D; ++r) {
+        const int axis = simplex.axes[static_cast<size_t>(r)];
+        E(r, k) = X_(simplex.vertices[static_cast<size_t>(k + 1)], axis) - X_(v0, axis);
+      }
+    return E * simplex.reference_inverse;
+  }
+
+  void evaluate_simplex(size_t s, double eps, bool with_gradient) {
+    const MapSimplex<D>& simplex = simplices_[s];
+    const Matrix J = jacobian(simplex);
+    const double det = J.determinant();
+    const auto [c, dc] = chi(det, eps);
+    const double trace = J.squaredNorm();
+    const double shape_scale = D == 2 ? 1.0 / c : 1.0 / std::cbrt(c * c);  // chi^(-2/d)
+    const double shape = trace * shape_scale;
+    const double volume = (det * det + 1.0) / c;
+    det_[s] = det;
+    energy_[s] = simplex.weight * ((1.0 - theta_) * shape + theta_ * volume);
+    if (!with_gradient) return;
+    const Matrix C = cofactor(J);
+    const Matrix dJ = (1.0 - theta_) * (2.0 * shape_scale * J - (2.0 / D) * shape / c * dc * C) +
+                      theta_ * (2.0 * det / c - (det * det + 1.0) * dc / (c * c)) * C;
+    gradient_[s] = simplex.weight * dJ * simplex.reference_inverse.transpose();
+  }
+
+  const std::vector<MapSimplex<D>>& simplices_;
+  Eigen::MatrixX3d& X_;
+  double theta_;
+  Eigen::MatrixX3i index_;
+  std::vector<std::pair<int, int>> entries_;
+  std::vector<double> energy_, det_;
+  std::vector<Matrix> gradient_;
+  int n_evaluations_ = 0;
+};
+
+/// L-BFGS (two-loop recursion) with a backtracking Armijo line search; `step0` is the length of
+/// the first step (no curvature information yet).
+template <class Energy>
+double minimise_lbfgs(Energy& energy, Eigen::VectorXd& x, double eps, int max_iterations, int memory, double step0) {
+  Eigen::VectorXd g;
+  double f = energy.evaluate(x, eps, &g);
+  std::deque<std::pair<Eigen::VectorXd, Eigen::VectorXd>> history;  // (s, y)
+  Eigen::VectorXd g_new, x_new;
+  for (int iteration = 0; iteration < max_iterations; ++iteration) {
+    const double g_norm = g.norm();
+    if (!(g_norm > 0.0)) break;
+    Eigen::VectorXd d = -g;
+    std::vector<double> alpha(history.size());
+    for (size_t i = history.size(); i-- > 0;) {
+      const auto& [s, y] = history[i];
+      alpha[i] = s.dot(d) / y.dot(s);
+      d -= alpha[i] * y;
+    }
+    if (!history.empty()) {
+      const auto& [s, y] = history.back();
+      d *= s.dot(y) / y.squaredNorm();
+    } else {
+      d *= step0 / g_norm;
+    }
+    for (size_t i = 0; i < history.size(); ++i) {
+      const auto& [s, y] = history[i];
+      d += s * (alpha[i] - y.dot(d) / y.dot(s));
+    }
+    double slope = g.dot(d);
+    if (!(slope < 0.0)) {
+      history.clear();
+      d = -g * (step0 / g_norm);
+      slope = g.dot(d);
+    }
+    double step = 1.0, f_new = std::numeric_limits<double>::infinity();
+    bool accepted = false;
+    for (int trial = 0; trial < 40; ++trial, step *= 0.5) {
+      x_new = x + step * d;
+      f_new = energy.evaluate(x_new, eps, &g_new);
+      if (std::isfinite(f_new) && f_new <= f + 1e-4 * step * slope) {
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) {
+      energy.set(x);
+      break;
+    }
+    Eigen::VectorXd s = x_new - x, y = g_new - g;
+    if (s.dot(y) > 1e-16 * s.norm() * y.norm()) {
+      history.emplace_back(std::move(s), std::move(y));
+      if (static_cast<int>(history.size()) > memory) history.pop_front();
+    }
+    const double change = f - f_new;
+    x.swap(x_new);
+    g.swap(g_new);
+    f = f_new;
+    if (change <= 1e-10 * std::abs(f)) break;
+  }
+  energy.set(x);
+  return f;
+}
+
+}  // namespace
+
+Eigen::Matrix2d triangle_in_its_plane(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d e1 = b - a, e2 = c - a;
+  const double l1 = e1.norm();
+  const Eigen::Vector3d x = e1 / l1;
+  const Eigen::Vector3d y = e1.cross(e2).cross(e1).normalized();
+  Eigen::Matrix2d P;
+  P << l1, e2.dot(x), 0.0, e2.dot(y);
+  return P;
+}
+
+template <int D>
+bool set_reference(MapSimplex<D>& simplex, const Eigen::Matrix<double, D, D>& reference_edges) {
+  const double det = reference_edges.determinant();
+  if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return false;
+  simplex.reference_inverse = reference_edges.inverse();
+  simplex.weight = std::abs(det) / (D == 2 ? 2.0 : 6.0);
+  return simplex.reference_inverse.allFinite();
+}
+
+template <int D>
+FoldoverFreeStats optimise_foldover_free(const std::vector<MapSimplex<D>>& simplices,
+                                         const Eigen::Matrix<char, Eigen::Dynamic, 3>& free_mask, Eigen::MatrixX3d& X,
+                                         const MapEnergyOptions& options) {
+  FoldoverFreeStats stats;
+  if (simplices.empty()) return stats;
+  MapEnergy<D> energy(simplices, free_mask, X, options.theta);
+  double min_det = energy.min_det();
+  stats.n_inverted_before = energy.n_inverted();
+  Eigen::VectorXd x = energy.get();
+  const double barrier_eps = 1e-10;
+  stats.energy_before = min_det > 0.0 ? energy.evaluate(x, barrier_eps, nullptr) : std::numeric_limits<double>::infinity();
+  if (energy.n_free() == 0) {
+    stats.n_inverted_after = stats.n_inverted_before;
+    stats.energy_after = stats.energy_before;
+    return stats;
+  }
+  // First step length: a hundredth of the mean edge of the simplices.
+  double mean_edge = 0.0;
+  for (const MapSimplex<D>& s : simplices)
+    mean_edge += (X.row(s.vertices[1]) - X.row(s.vertices[0])).norm();
+  mean_edge /= static_cast<double>(simplices.size());
+  const double step0 = 1e-2 * mean_edge;
+
+  double eps = std::sqrt(1e-12 + 0.04 * std::pow(std::min(min_det, 0.0), 2));
+  double previous = energy.evaluate(x, eps, nullptr);
+  int untangled_iterations = 0, fewest_inverted = stats.n_inverted_before, stalled = 0;
+  for (; stats.n_outer_iterations < options.max_outer_iterations; ++stats.n_outer_iterations) {
+    const double e = minimise_lbfgs(energy, x, eps, options.max_lbfgs_iterations, options.lbfgs_memory, step0);
+    min_det = energy.min_det();
+    const int n_inverted = energy.n_inverted_at_last_determinants();
+    if (n_inverted < fewest_inverted) {
+      fewest_inverted = n_inverted;
+      stalled = 0;
+    } else if (n_inverted > 0 && ++stalled >= options.stall_iterations) {
+      ++stats.n_outer_iterations;
+      break;
+    }
+    // Garanzha et al. 2021: eps follows the smallest determinant, shrinking as the map untangles.
+    const double sigma = std::max(1.0 - e / previous, 1e-1);
+    const double mu = (1.0 - sigma) * chi(min_det, eps).first;
+    eps = min_det < mu ? 2.0 * std::sqrt(mu * (mu - min_det)) : barrier_eps;
+    if (min_det > 0.0) {
+      ++untangled_iterations;
+      if (std::abs(previous - e) <= options.relative_tolerance * e || untangled_iterations > options.max_untangled_iterations)
+        break;
+    }
+    previous = energy.evaluate(x, eps, nullptr);
+  }
+  energy.set(x);
+  stats.n_inverted_after = energy.n_inverted();
+  stats.energy_after =
+      stats.n_inverted_after == 0 ? energy.evaluate(x, barrier_eps, nullptr) : std::numeric_limits<double>::infinity();
+  energy.set(x);
+  stats.n_evaluations = energy.n_evaluations();
+  return stats;
+}
+
+template bool set_reference<2>(MapSimplex<2>&, const Eigen::Matrix<double, 2, 2>&);
+template bool set_reference<3>(MapSimplex<3>&, const Eigen::Matrix<double, 3, 3>&);
+template FoldoverFreeStats optimise_foldover_free<2>(const std::vector<MapSimplex<2>>&,
+                                                     const Eigen::Matrix<char, Eigen::Dynamic, 3>&, Eigen::MatrixX3d&,
+                                                     const MapEnergyOptions&);
+template FoldoverFreeStats optimise_foldover_free<3>(const std::vector<MapSimplex<3>>&,
+                                                     const Eigen::Matrix<char, Eigen::Dynamic, 3>&, Eigen::MatrixX3d&,
+                                                     const MapEnergyOptions&);
+
+}  // namespace polyskel::polycut::detail

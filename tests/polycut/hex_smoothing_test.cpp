@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/polycut/hex_smoothing.h"
+
+#include <gtest/gtest.h>
+
+#include "polyskel/polycut/hex_quality.h"
+
+namespace polyskel::polycut {
+namespace {
+
+/// An n x n x n grid of unit hexes (VTK order) and its boundary quads.
+std::pair<HexMesh, QuadMatrix> hex_grid(int n) {
+  HexMesh mesh;
+  const int m = n + 1;
+  auto index = [m](int i, int j, int k) { return (k * m + j) * m + i; };
+  mesh.V.resize(m * m * m, 3);
+  for (int k = 0; k < m; ++k)
+    for (int j = 0; j < m; ++j)
+      for (int i = 0; i < m; ++i) mesh.V.row(index(i, j, k)) << i, j, k;
+  mesh.H.resize(n * n * n, 8);
+  std::vector<std::array<int, 4>> quads;
+  int h = 0;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i, ++h) {
+        mesh.H.row(h) << index(i, j, k), index(i + 1, j, k), index(i + 1, j + 1, k), index(i, j + 1, k),
+            index(i, j, k + 1), index(i + 1, j, k + 1), index(i + 1, j + 1, k + 1), index(i, j + 1, k + 1);
+        if (k == 0) quads.push_back({index(i, j, 0), index(i, j + 1, 0), index(i + 1, j + 1, 0), index(i + 1, j, 0)});
+        if (k == n - 1) quads.push_back({index(i, j, n), index(i + 1, j, n), index(i + 1, j + 1, n), index(i, j + 1, n)});
+        if (j == 0) quads.push_back({index(i, 0, k), index(i + 1, 0, k), index(i + 1, 0, k + 1), index(i, 0, k + 1)});
+        if (j == n - 1) quads.push_back({index(i, n, k), index(i, n, k + 1), index(i + 1, n, k + 1), index(i + 1, n, k)});
+        if (i == 0) quads.push_back({index(0, j, k), index(0, j, k + 1), index(0, j + 1, k + 1), index(0, j + 1, k)});
+        if (i == n - 1) quads.push_back({index(n, j, k), index(n, j + 1, k), index(n, j + 1, k + 1), index(n, j, k + 1)});
+      }
+  QuadMatrix Q(static_cast<Eigen::Index>(quads.size()), 4);
+  for (size_t q = 0; q < quads.size(); ++q) Q.row(static_cast<Eigen::Index>(q)) << quads[q][0], quads[q][1], quads[q][2], quads[q][3];
+  return {mesh, Q};
+}
+
+TEST(HexSmoothing, untangles_interior_vertices_and_keeps_the_boundary) {
+  auto [mesh, quads] = hex_grid(4);
+  const HexMesh original = mesh;
+  // Push two interior vertices through their neighbours: several hexes invert.
+  mesh.V.row((1 * 5 + 1) * 5 + 1) << 2.6, 2.4, 2.7;
+  mesh.V.row((3 * 5 + 2) * 5 + 2) << 1.2, 1.5, 1.1;
+  ASSERT_GT(scaled_jacobian_stats(hex_scaled_jacobians(mesh)).n_inverted, 0);
+  const HexSmoothingStats stats = smooth_hex_mesh(mesh, quads);
+  EXPECT_GT(stats.n_inverted_corners_before, 0);
+  EXPECT_EQ(stats.n_inverted_corners_after, 0);
+  EXPECT_EQ(stats.n_free_vertices, 27);  // the 3 x 3 x 3 interior vertices
+  const ScaledJacobianStats quality = scaled_jacobian_stats(hex_scaled_jacobians(mesh));
+  EXPECT_EQ(quality.n_inverted, 0);
+  EXPECT_GT(quality.min, 0.9);  // back to (almost) the regular grid
+  for (Eigen::Index q = 0; q < quads.rows(); ++q)
+    for (int c = 0; c < 4; ++c) EXPECT_TRUE(mesh.V.row(quads(q, c)) == original.V.row(quads(q, c)));
+}
+
+TEST(HexSmoothing, disabled_leaves_the_mesh_alone) {
+  auto [mesh, quads] = hex_grid(2);
+  mesh.V.row((1 * 3 + 1) * 3 + 1) << 1.3, 0.8, 1.1;
+  const HexMesh before = mesh;
+  HexSmoothingOptions options;
+  options.enabled = false;
+  smooth_hex_mesh(mesh, quads, options);
+  EXPECT_TRUE(mesh.V == before.V);
+}
+
+}  // namespace
+}  // namespace polyskel::polycut
