@@ -7,6 +7,7 @@
 
 #include "polycut/detail/foldover_free_map.h"
 #include "polyskel/core/log.h"
+#include "polyskel/polycut/hex_quality.h"
 
 namespace polyskel::polycut {
 
@@ -37,7 +38,26 @@ HexSmoothingStats smooth_hex_mesh(HexMesh& hexes, const QuadMatrix& boundary_qua
   Eigen::Matrix<char, Eigen::Dynamic, 3> free_mask = Eigen::Matrix<char, Eigen::Dynamic, 3>::Ones(hexes.V.rows(), 3);
   for (Eigen::Index q = 0; q < boundary_quads.rows(); ++q)
     for (int c = 0; c < 4; ++c) free_mask.row(boundary_quads(q, c)).setZero();
-  for (Eigen::Index v = 0; v < free_mask.rows(); ++v) stats.n_free_vertices += free_mask(v, 0);
+  // The region: poor hexes grown by `rings` rings (hexes sharing a vertex).
+  const Eigen::VectorXd quality = hex_scaled_jacobians(hexes);
+  std::vector<char> in_region(static_cast<size_t>(hexes.V.rows()), 0);
+  for (int h = 0; h < hexes.H.rows(); ++h)
+    if (quality(h) < options.quality_threshold)
+      for (int c = 0; c < 8; ++c) in_region[static_cast<size_t>(hexes.H(h, c))] = 1;
+  for (int ring = 0; ring < options.rings; ++ring) {
+    std::vector<char> grown = in_region;
+    for (int h = 0; h < hexes.H.rows(); ++h) {
+      bool touches = false;
+      for (int c = 0; c < 8; ++c) touches = touches || in_region[static_cast<size_t>(hexes.H(h, c))] != 0;
+      if (touches)
+        for (int c = 0; c < 8; ++c) grown[static_cast<size_t>(hexes.H(h, c))] = 1;
+    }
+    in_region.swap(grown);
+  }
+  for (Eigen::Index v = 0; v < free_mask.rows(); ++v) {
+    if (!in_region[static_cast<size_t>(v)]) free_mask.row(v).setZero();
+    stats.n_free_vertices += free_mask(v, 0);
+  }
   double volume = 0.0;
   for (int h = 0; h < hexes.H.rows(); ++h) volume += hex_volume_estimate(hexes, h);
   const double size = std::cbrt(std::abs(volume) / static_cast<double>(hexes.H.rows()));

@@ -3,6 +3,8 @@
 
 #include <vector>
 
+#include "polycut/detail/self_intersection.h"
+#include "polyskel/core/log.h"
 #include "polyskel/geometry/mesh_measures.h"
 
 namespace polyskel::polycut {
@@ -24,6 +26,14 @@ PolycubeVolumeResult run_polycube_volume(const TriMesh& input_surface, const Lab
   result.surface = input_surface;
   result.labeling = input_labeling;
   result.n_split_chords = split_chart_chords(result.surface, result.labeling);
+  if (result.n_split_chords > 0 && detail::find_self_intersection(result.surface) &&
+      !detail::find_self_intersection(input_surface)) {
+    // Rounding of a midpoint between nearly coplanar slivers: keep the input as it is.
+    logger().warn("chord splitting made the surface self-intersect by round-off: {} chords kept", result.n_split_chords);
+    result.surface = input_surface;
+    result.labeling = input_labeling;
+    result.n_split_chords = 0;
+  }
   const TriMesh& surface = result.surface;
   const Labeling& labeling = result.labeling;
   const TetMeshingResult volume = tetrahedralize_interior(surface, options.tet_meshing);

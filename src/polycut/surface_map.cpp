@@ -169,14 +169,52 @@ detail::FoldoverFreeStats improve_surface_map(const TriMesh& surface, const Labe
     if (detail::set_reference<2>(simplices[static_cast<size_t>(f)], scale * reference[static_cast<size_t>(f)]))
       usable.push_back(simplices[static_cast<size_t>(f)]);
   }
+  // Phase 1, chart interiors only (the charts are independent): a chart the energy cannot
+  // untangle (its PolyCube face is not embeddable, e.g. mirrored) goes back to its initial
+  // embedding, which is less distorted than a half-collapsed one, and stays frozen.
+  auto chart_flips = [&](const Eigen::MatrixX3d& X) {
+    std::vector<int> flips(static_cast<size_t>(charts.n_charts()), 0);
+    for (int f = 0; f < surface.n_faces(); ++f)
+      if (!faces_its_label(X, surface.F, labeling, f)) ++flips[static_cast<size_t>(charts.chart_of_face(f))];
+    return flips;
+  };
   Eigen::Matrix<char, Eigen::Dynamic, 3> free_mask(P.rows(), 3);
-  for (Eigen::Index v = 0; v < P.rows(); ++v) {
-    const int n_planes = static_cast<int>((charts.vertex_plane.row(v).array() >= 0).count());
-    for (int axis = 0; axis < 3; ++axis)
-      free_mask(v, axis) = charts.vertex_plane(v, axis) < 0 && (n_planes == 1 || (options.slide_on_edges && n_planes == 2)) ? 1 : 0;
+  auto set_free = [&](bool slide, const std::vector<char>& frozen_vertex) {
+    for (Eigen::Index v = 0; v < P.rows(); ++v) {
+      const int n_planes = static_cast<int>((charts.vertex_plane.row(v).array() >= 0).count());
+      for (int axis = 0; axis < 3; ++axis)
+        free_mask(v, axis) = !frozen_vertex[static_cast<size_t>(v)] && charts.vertex_plane(v, axis) < 0 &&
+                                     (n_planes == 1 || (slide && n_planes == 2))
+                                 ? 1
+                                 : 0;
+    }
+  };
+  const Eigen::MatrixX3d initial = P;
+  std::vector<char> frozen(static_cast<size_t>(P.rows()), 0);
+  set_free(false, frozen);
+  detail::FoldoverFreeStats stats = detail::optimise_foldover_free(usable, free_mask, P, options.surface_energy);
+  const std::vector<int> flips = chart_flips(P);
+  int n_frozen_charts = 0;
+  for (int f = 0; f < surface.n_faces(); ++f) {
+    if (flips[static_cast<size_t>(charts.chart_of_face(f))] == 0) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int v = surface.F(f, k);
+      frozen[static_cast<size_t>(v)] = 1;
+      if (charts.interior_label(v) >= 0) P.row(v) = initial.row(v);
+    }
   }
-  const detail::FoldoverFreeStats stats = detail::optimise_foldover_free(usable, free_mask, P, options.surface_energy);
-  if (stats.n_inverted_after > 0) log_folded_charts(surface, labeling, charts, P);
+  for (int n : flips) n_frozen_charts += n > 0 ? 1 : 0;
+  if (n_frozen_charts > 0) log_folded_charts(surface, labeling, charts, P);
+  // Phase 2: chart-boundary vertices slide along their PolyCube edges too, folded charts frozen.
+  if (options.slide_on_edges) {
+    set_free(true, frozen);
+    const detail::FoldoverFreeStats sliding = detail::optimise_foldover_free(usable, free_mask, P, options.surface_energy);
+    stats.n_outer_iterations += sliding.n_outer_iterations;
+    stats.n_evaluations += sliding.n_evaluations;
+    stats.energy_after = sliding.energy_after;
+  }
+  stats.n_inverted_after = 0;
+  for (int n : chart_flips(P)) stats.n_inverted_after += n;
   return stats;
 }
 

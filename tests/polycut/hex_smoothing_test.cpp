@@ -44,7 +44,9 @@ TEST(HexSmoothing, untangles_interior_vertices_and_keeps_the_boundary) {
   mesh.V.row((1 * 5 + 1) * 5 + 1) << 2.6, 2.4, 2.7;
   mesh.V.row((3 * 5 + 2) * 5 + 2) << 1.2, 1.5, 1.1;
   ASSERT_GT(scaled_jacobian_stats(hex_scaled_jacobians(mesh)).n_inverted, 0);
-  const HexSmoothingStats stats = smooth_hex_mesh(mesh, quads);
+  HexSmoothingOptions whole_mesh;
+  whole_mesh.quality_threshold = 1.0 + 1e-9;  // every hex is below: all interior vertices move
+  const HexSmoothingStats stats = smooth_hex_mesh(mesh, quads, whole_mesh);
   EXPECT_GT(stats.n_inverted_corners_before, 0);
   EXPECT_EQ(stats.n_inverted_corners_after, 0);
   EXPECT_EQ(stats.n_free_vertices, 27);  // the 3 x 3 x 3 interior vertices
@@ -53,6 +55,18 @@ TEST(HexSmoothing, untangles_interior_vertices_and_keeps_the_boundary) {
   EXPECT_GT(quality.min, 0.9);  // back to (almost) the regular grid
   for (Eigen::Index q = 0; q < quads.rows(); ++q)
     for (int c = 0; c < 4; ++c) EXPECT_TRUE(mesh.V.row(quads(q, c)) == original.V.row(quads(q, c)));
+}
+
+TEST(HexSmoothing, moves_only_vertices_near_poor_hexes) {
+  auto [mesh, quads] = hex_grid(6);
+  mesh.V.row((1 * 7 + 1) * 7 + 1) << 1.5, 1.4, 1.6;  // a poor but valid corner region
+  const HexMesh before = mesh;
+  HexSmoothingOptions options;
+  options.rings = 1;
+  smooth_hex_mesh(mesh, quads, options);
+  EXPECT_TRUE(mesh.V.row((5 * 7 + 5) * 7 + 5) == before.V.row((5 * 7 + 5) * 7 + 5));  // far away: untouched
+  EXPECT_FALSE(mesh.V.row((1 * 7 + 1) * 7 + 1) == before.V.row((1 * 7 + 1) * 7 + 1));
+  EXPECT_GT(scaled_jacobian_stats(hex_scaled_jacobians(mesh)).min, scaled_jacobian_stats(hex_scaled_jacobians(before)).min);
 }
 
 TEST(HexSmoothing, disabled_leaves_the_mesh_alone) {

@@ -22,6 +22,10 @@ namespace polyskel::polycut {
 
 struct HexSmoothingOptions {
   bool enabled = true;
+  /// Only hexes with a scaled Jacobian below this, and `rings` rings of hexes around them, move
+  /// (1 or more: the whole mesh). Measured on spot: the same minimum at a fraction of the cost.
+  double quality_threshold = 0.5;
+  int rings = 2;
   /// Shape term dominant: the scaled Jacobian measures shape, sizes follow the map.
   MapEnergyOptions energy{.theta = 0.1, .max_outer_iterations = 30, .max_lbfgs_iterations = 100, .max_untangled_iterations = 5};
 };
@@ -32,7 +36,7 @@ struct HexSmoothingStats {
   int n_free_vertices = 0;
 };
 
-/// Moves the vertices of `hexes` that are on no quad of `boundary_quads`.
+/// Moves the vertices of `hexes` that are on no quad of `boundary_quads`, near poor hexes.
 HexSmoothingStats smooth_hex_mesh(HexMesh& hexes, const QuadMatrix& boundary_quads, const HexSmoothingOptions& options = {});
 
 }  // namespace polyskel::polycut

@@ -31,7 +31,7 @@ struct SurfaceMapOptions {
   /// Surface: shape (conformal) term dominant, as for parameterisations.
   MapEnergyOptions surface_energy{.theta = 0.1};
   /// Volume: shape and volume terms balanced.
-  MapEnergyOptions volume_energy{.theta = 0.5};
+  MapEnergyOptions volume_energy{.theta = 0.5, .max_lbfgs_iterations = 100};
   /// Untangling sweeps for the volume after the surface moved (see PolycubePositioningOptions);
   /// only used for tets still inverted after the improvement.
   int max_untangle_sweeps = 200;

@@ -53,6 +53,22 @@ class MapEnergy {
     energy_.resize(simplices.size());
     det_.resize(simplices.size());
     gradient_.resize(simplices.size());
+    // Per free entry, the (simplex, corner, row) slots of its gradient: the sum is gathered in
+    // parallel over entries, in a fixed order within each (deterministic).
+    slot_offsets_.assign(entries_.size() + 1, 0);
+    auto for_each_slot = [&](auto&& visit) {
+      for (size_t t = 0; t < simplices.size(); ++t)
+        for (int k = 0; k <= D; ++k)
+          for (int r = 0; r < D; ++r) {
+            const int i = index_(simplices[t].vertices[static_cast<size_t>(k)], simplices[t].axes[static_cast<size_t>(r)]);
+            if (i >= 0) visit(i, static_cast<int>(t) * (D + 1) * D + k * D + r);
+          }
+    };
+    for_each_slot([&](int i, int) { ++slot_offsets_[static_cast<size_t>(i) + 1]; });
+    for (size_t i = 1; i < slot_offsets_.size(); ++i) slot_offsets_[i] += slot_offsets_[i - 1];
+    slots_.resize(static_cast<size_t>(slot_offsets_.back()));
+    std::vector<int> fill(slot_offsets_.begin(), slot_offsets_.end() - 1);
+    for_each_slot([&](int i, int slot) { slots_[static_cast<size_t>(fill[static_cast<size_t>(i)]++)] = slot; });
   }
 
   [[nodiscard]] int n_free() const { return static_cast<int>(entries_.size()); }
@@ -87,22 +103,14 @@ class MapEnergy {
     double energy = 0.0;
     for (double e : energy_) energy += e;
     if (gradient) {
-      gradient->setZero(n_free());
-      for (size_t s = 0; s < simplices_.size(); ++s) {
-        const MapSimplex<D>& simplex = simplices_[s];
-        const Matrix& G = gradient_[s];
-        for (int r = 0; r < D; ++r) {
-          const int axis = simplex.axes[static_cast<size_t>(r)];
-          double sum = 0.0;
-          for (int k = 0; k < D; ++k) {
-            sum += G(r, k);
-            const int i = index_(simplex.vertices[static_cast<size_t>(k + 1)], axis);
-            if (i >= 0) (*gradient)(i) += G(r, k);
-          }
-          const int i0 = index_(simplex.vertices[0], axis);
-          if (i0 >= 0) (*gradient)(i0) -= sum;
-        }
-      }
+      gradient->resize(n_free());
+      const double* corner_gradients = gradient_.data()->data();
+      tbb::parallel_for(0, n_free(), [&](int i) {
+        double sum = 0.0;
+        for (int k = slot_offsets_[static_cast<size_t>(i)]; k < slot_offsets_[static_cast<size_t>(i) + 1]; ++k)
+          sum += corner_gradients[slots_[static_cast<size_t>(k)]];
+        (*gradient)(i) = sum;
+      });
     }
     return energy;
   }
@@ -135,7 +143,10 @@ class MapEnergy {
     const Matrix C = cofactor(J);
     const Matrix dJ = (1.0 - theta_) * (2.0 * shape_scale * J - (2.0 / D) * shape / c * dc * C) +
                       theta_ * (2.0 * det / c - (det * det + 1.0) * dc / (c * c)) * C;
-    gradient_[s] = simplex.weight * dJ * simplex.reference_inverse.transpose();
+    const Matrix G = simplex.weight * dJ * simplex.reference_inverse.transpose();  // d energy / d edge matrix
+    CornerGradients& corners = gradient_[s];  // column k: d energy / d corner k, rows = axes
+    corners.col(0) = -G.rowwise().sum();
+    corners.template rightCols<D>() = G;
   }
 
   const std::vector<MapSimplex<D>>& simplices_;
@@ -144,7 +155,10 @@ class MapEnergy {
   Eigen::MatrixX3i index_;
   std::vector<std::pair<int, int>> entries_;
   std::vector<double> energy_, det_;
-  std::vector<Matrix> gradient_;
+  using CornerGradients = Eigen::Matrix<double, D, D + 1>;  // column-major: slot = corner * D + row
+  static_assert(sizeof(CornerGradients) == sizeof(double) * D * (D + 1), "corner gradients are addressed as one array");
+  std::vector<CornerGradients> gradient_;
+  std::vector<int> slot_offsets_, slots_;
   int n_evaluations_ = 0;
 };
 
@@ -237,8 +251,17 @@ FoldoverFreeStats optimise_foldover_free(const std::vector<MapSimplex<D>>& simpl
                                          const Eigen::Matrix<char, Eigen::Dynamic, 3>& free_mask, Eigen::MatrixX3d& X,
                                          const MapEnergyOptions& options) {
   FoldoverFreeStats stats;
-  if (simplices.empty()) return stats;
-  MapEnergy<D> energy(simplices, free_mask, X, options.theta);
+  // Simplices without a free entry cannot change: left out (they would hold eps up if inverted).
+  std::vector<MapSimplex<D>> movable;
+  movable.reserve(simplices.size());
+  for (const MapSimplex<D>& s : simplices) {
+    bool has_free = false;
+    for (int v : s.vertices)
+      for (int a : s.axes) has_free = has_free || free_mask(v, a) != 0;
+    if (has_free) movable.push_back(s);
+  }
+  if (movable.empty()) return stats;
+  MapEnergy<D> energy(movable, free_mask, X, options.theta);
   double min_det = energy.min_det();
   stats.n_inverted_before = energy.n_inverted();
   Eigen::VectorXd x = energy.get();
@@ -251,9 +274,8 @@ FoldoverFreeStats optimise_foldover_free(const std::vector<MapSimplex<D>>& simpl
   }
   // First step length: a hundredth of the mean edge of the simplices.
   double mean_edge = 0.0;
-  for (const MapSimplex<D>& s : simplices)
-    mean_edge += (X.row(s.vertices[1]) - X.row(s.vertices[0])).norm();
-  mean_edge /= static_cast<double>(simplices.size());
+  for (const MapSimplex<D>& s : movable) mean_edge += (X.row(s.vertices[1]) - X.row(s.vertices[0])).norm();
+  mean_edge /= static_cast<double>(movable.size());
   const double step0 = 1e-2 * mean_edge;
 
   double eps = std::sqrt(1e-12 + 0.04 * std::pow(std::min(min_det, 0.0), 2));
