@@ -18,6 +18,7 @@ namespace {
 PolycubeVolumeOptions small_hex_options() {
   PolycubeVolumeOptions options;
   options.quantization.target_hex_count = 400;  // seconds per shape
+  options.hex_meshing.padding = 0.0;            // the grid itself: one hex per quantised cell
   return options;
 }
 
@@ -68,6 +69,7 @@ TEST(HexMesh, explicit_hex_size_on_a_unit_box_gives_its_volume_in_cells) {
   const Labeling labeling = test::closest_axis_labeling(box);
   PolycubeVolumeOptions options;
   options.quantization.hex_size = 0.25;
+  options.hex_meshing.padding = 0.0;
   const PolycubeVolumeResult result = run_polycube_volume(box, labeling, options);
   // An axis-aligned unit box is its own PolyCube (up to the deformation's translation/shrink).
   const int n = static_cast<int>(std::round(std::cbrt(static_cast<double>(result.hex.hexes.H.rows()))));

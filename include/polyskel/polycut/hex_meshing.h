@@ -31,10 +31,10 @@ struct HexMeshingOptions {
   /// against each distinct normal of its boundary quads, the hexes touching the boundary use the
   /// copies, and one hex per boundary quad joins copy and original (a layer of boundary hexes, so
   /// no hex has two faces on the surface across a PolyCube edge). 0 = no padding. Not in the
-  /// thesis; < 0.5 so a one-cell-thick part keeps a positive thickness. Off by default: measured
-  /// on spot (14K hexes) it lowers the 1st percentile SJ but the thin layer inverts where the map
-  /// is distorted (inverted hexes 7 -> 25 at 0.25, 33 at 0.45).
-  double padding = 0.0;
+  /// thesis; < 0.5 so a one-cell-thick part keeps a positive thickness. On by default since the
+  /// map improvement and the hex smoothing (which moves the inner copies): measured on spot (same
+  /// labelling) inverted hexes 2 -> 0, SJ min -0.034 -> 0.041, 1st percentile 0.18 -> 0.51.
+  double padding = 0.3;
   /// @throws InvalidInputError naming the field.
   void validate() const;
 };
