@@ -11,7 +11,7 @@ echo "== polyskel demo on $model (outputs in $out/)"
 status=0
 
 echo "== PolyCut (thesis ch. 2): labelling, PolyCube, map and hex mesh"
-"$bin" polycube "$model" -o "$out/polycube" || status=$?
+"$bin" polycube "$model" -o "$out/polycube" --stage hex || status=$?
 ls "$out/polycube" 2>/dev/null | sed 's/^/   /'
 [ -f "$out/polycube/report.json" ] && python3 - "$out/polycube/report.json" <<'PY' || true
 import json, sys
