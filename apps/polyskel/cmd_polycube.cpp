@@ -28,7 +28,7 @@ namespace {
 struct PolycubeArguments {
   std::string input;
   std::string output_dir;
-  std::string stage = "labeling";
+  std::string stage = "hex";  // issue 3: the whole pipeline by default
   std::string labeling_file;
   std::string strategy = "auto";
   bool as_json = false;
@@ -121,6 +121,8 @@ int run_polycube(PolycubeArguments& a) {
                           {"planarity_residual_rel", volume->planarity_residual_rel},
                           {"inverted_tets", volume->n_inverted_tets},
                           {"flipped_triangles", volume->n_flipped_faces},
+                          {"flipped_triangles_before_improvement", volume->n_flipped_faces_initial},
+                          {"split_chords", volume->n_split_chords},
                           {"tets", volume->tets.T.rows()},
                           {"angle_distortion", volume->distortion.angle},
                           {"area_distortion", volume->distortion.area},
@@ -137,6 +139,8 @@ int run_polycube(PolycubeArguments& a) {
                        {"quantised_inverted_tets", q.n_inverted_tets},
                        {"quantised_flipped_triangles", q.n_flipped_faces},
                        {"unlocated_vertices", volume->hex.n_unlocated_vertices},
+                       {"smoothing_inverted_corners_before", volume->hex_smoothing.n_inverted_corners_before},
+                       {"smoothing_inverted_corners_after", volume->hex_smoothing.n_inverted_corners_after},
                        {"scaled_jacobian_min", hq.min},
                        {"scaled_jacobian_mean", hq.mean},
                        {"scaled_jacobian_p01", hq.p01},
@@ -228,7 +232,7 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
   auto& hc = a->options.hill_climbing;
   command->add_option("MESH", a->input, "closed manifold triangle mesh (.obj .off .ply .stl)")->required();
   command->add_option("-o,--output", a->output_dir, "output folder (labeling.txt, labeling.ply, report.json)")->required();
-  command->add_option("--stage", a->stage, "stop after: labeling, polycube, hex")
+  command->add_option("--stage", a->stage, "stop after: labeling, polycube, hex (the whole pipeline)")
       ->check(CLI::IsMember({"labeling", "polycube", "hex"}))->capture_default_str();
   command->add_option("--compactness,-c", a->options.graph_cut.compactness, "c of Eq. 2.1 (more: fewer charts)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();

@@ -19,9 +19,9 @@ polyskel_add_cli_test(NAME polycube_box ARGS polycube ${PC_DIR}/box.obj -o ${PC_
                       PASS_REGEX "\"converged\": true")
 polyskel_add_cli_test(NAME polycube_spot ARGS polycube ${PROJECT_SOURCE_DIR}/data/spot.obj -o ${PC_DIR}/out_spot
                       --stage labeling PASS_REGEX "valid and monotone")
-# The whole pipeline: labelling, PolyCube, map, hex mesh (hex.mesh written).
+# The default stage is the whole pipeline: labelling, PolyCube, map, hex mesh (hex.mesh written).
 polyskel_add_cli_test(NAME polycube_box_hex ARGS polycube ${PC_DIR}/box.obj -o ${PC_DIR}/out_box_hex --json
-                      --stage hex --hex-count 300 PASS_REGEX "\"inverted_hexes\": 0,")
+                      --hex-count 300 PASS_REGEX "\"inverted_hexes\": 0,")
 polyskel_add_cli_test(NAME check_box_labeling ARGS check ${PC_DIR}/box.obj ${PC_DIR}/out_box/labeling.txt --json
                       PASS_REGEX "\"valid\": true")
 set_tests_properties(cli_check_box_labeling PROPERTIES DEPENDS cli_polycube_box)
