@@ -53,6 +53,9 @@ picture() {  # picture OUT.png ARGS...: render, and list OUT.png when it was wri
 picture "$out/spot_views.png" "$model" --grid
 [ -f "$out/polycube/labeling.txt" ] && picture "$out/labeling.png" "$model" --labels "$out/polycube/labeling.txt" \
   --glb "$out/polycube/labeling.glb" --title "spot: PolyCut labelling"
+[ -f "$out/polycube/polycube.obj" ] && picture "$out/polycube.png" "$out/polycube/polycube.obj" --axis-colors --grid \
+  --title "spot: the PolyCube"
+[ -f "$out/polycube/hex.mesh" ] && picture "$out/hex.png" "$out/polycube/hex.mesh" --grid --title "spot: hex mesh (scaled Jacobian)"
 [ -f "$out/skeleton.skel" ] && picture "$out/skeleton.png" "$model" --skeleton "$out/skeleton.skel" --title "spot: curve-skeleton"
 [ -f "$out/spot_aligned.obj" ] && picture "$out/registration.png" "$out/spot_aligned.obj" "$out/spot_moved.obj" \
   --title "spot aligned onto its moved copy"
