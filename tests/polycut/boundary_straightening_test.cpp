@@ -4,8 +4,6 @@
 
 #include <gtest/gtest.h>
 
-#include <set>
-
 #include "labeling_test_support.h"
 #include "polyskel/polycut/boundary_straightening.h"
 #include "polyskel/polycut/labeling_constraints.h"
@@ -14,27 +12,10 @@
 using namespace polyskel;
 using namespace polyskel::polycut;
 
-namespace {
-
-/// The cube's closest-axis labelling with a hook of +Y cut into its +X side: the +X | +Y
-/// boundary doubles back along Z (the hill-climbing test's shape).
-Labeling hooked_cube_labeling(const test::CubeCells& cube, int n) {
-  std::set<std::pair<int, int>> hook = {{n - 2, 6}, {n - 3, 6}, {n - 3, 5}, {n - 3, 4}};
-  for (int j = 2; j < 7; ++j) hook.insert({n - 1, j});
-  Labeling labels = compute_closest_axis_labeling(cube.mesh);
-  for (int f = 0; f < cube.mesh.n_faces(); ++f) {
-    const auto& c = cube.cells[static_cast<size_t>(f)];
-    if (c[0] == 0 && hook.count({c[1], c[2]})) labels(f) = 2;
-  }
-  return labels;
-}
-
-}  // namespace
-
 TEST(BoundaryStraightening, removes_the_turning_points_of_a_hook_and_keeps_the_charts) {
   const int n = 8;
   const auto cube = test::cube_with_cells(n);
-  Labeling labels = hooked_cube_labeling(cube, n);
+  Labeling labels = test::hooked_cube_labeling(cube, n);
   const auto before = summarize_labeling(cube.mesh, labels);
   ASSERT_TRUE(before.valid);
   ASSERT_GT(before.n_turning_points, 0);
@@ -59,7 +40,7 @@ TEST(BoundaryStraightening, removes_the_turning_points_of_a_hook_and_keeps_the_c
 TEST(BoundaryStraightening, frozen_faces_never_change) {
   const int n = 8;
   const auto cube = test::cube_with_cells(n);
-  Labeling labels = hooked_cube_labeling(cube, n);
+  Labeling labels = test::hooked_cube_labeling(cube, n);
   const Labeling start = labels;
   // Freeze the whole +X side: nothing there may move, so the hook stays.
   std::vector<std::uint8_t> allowed(static_cast<size_t>(cube.mesh.n_faces()), kAllLabels);

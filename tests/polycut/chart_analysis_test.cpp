@@ -45,9 +45,7 @@ TEST(ChartAnalysis, hook_on_an_edge_is_valid_with_two_turning_points) {
   const int n = 8;
   const auto cube = test::cube_with_cells(n);
   // +X side (axis 0): u = Y, w = Z. The hook hangs from the +X/+Y edge (Y index n-1).
-  std::set<std::pair<int, int>> hook = {{n - 2, 6}, {n - 3, 6}, {n - 3, 5}, {n - 3, 4}};
-  for (int j = 2; j < 7; ++j) hook.insert({n - 1, j});
-  const Labeling labels = relabel_cells(cube, 0, hook, 2);
+  const Labeling labels = test::hooked_cube_labeling(cube, n);
   const auto s = summarize_labeling(cube.mesh, labels);
   EXPECT_TRUE(s.valid);
   EXPECT_EQ(s.n_charts, 6);

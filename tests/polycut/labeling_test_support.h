@@ -3,6 +3,8 @@
 // Labellings of a subdivided cube with known structure, as in the independent checker's
 // self-test (../shared/tools/polycube_check.py --selftest).
 
+#include <set>
+
 #include "polyskel/polycut/graphcut_labeling.h"
 #include "support/shapes.h"
 
@@ -31,6 +33,19 @@ inline CubeCells cube_with_cells(int n) {
     out.cells.push_back({side, static_cast<int>(c(u) * n), static_cast<int>(c(w) * n)});
   }
   return out;
+}
+
+/// The closest-axis labelling of cube_with_cells(n) (n = 8) with a hook of +Y cut into its
+/// +X side: the +X | +Y boundary doubles back along Z (valid, with turning points).
+inline polycut::Labeling hooked_cube_labeling(const CubeCells& cube, int n) {
+  std::set<std::pair<int, int>> hook = {{n - 2, 6}, {n - 3, 6}, {n - 3, 5}, {n - 3, 4}};
+  for (int j = 2; j < 7; ++j) hook.insert({n - 1, j});
+  polycut::Labeling labels = polycut::compute_closest_axis_labeling(cube.mesh);
+  for (int f = 0; f < cube.mesh.n_faces(); ++f) {
+    const auto& c = cube.cells[static_cast<size_t>(f)];
+    if (c[0] == 0 && hook.count({c[1], c[2]})) labels(f) = 2;
+  }
+  return labels;
 }
 
 }  // namespace polyskel::test

@@ -64,13 +64,7 @@ TEST(PolycutLabeling, l_block_and_voxel_torus) {
 TEST(PolycutLabeling, hill_climbing_resolves_a_hook_with_turning_points) {
   const int n = 8;
   const auto cube = test::cube_with_cells(n);
-  std::set<std::pair<int, int>> hook = {{n - 2, 6}, {n - 3, 6}, {n - 3, 5}, {n - 3, 4}};
-  for (int j = 2; j < 7; ++j) hook.insert({n - 1, j});
-  Labeling start = compute_closest_axis_labeling(cube.mesh);
-  for (int f = 0; f < cube.mesh.n_faces(); ++f) {
-    const auto& c = cube.cells[static_cast<size_t>(f)];
-    if (c[0] == 0 && hook.count({c[1], c[2]})) start(f) = 2;
-  }
+  const Labeling start = test::hooked_cube_labeling(cube, n);
   ASSERT_GT(summarize_labeling(cube.mesh, start).n_turning_points, 0);
   PolycubeLabelingOptions thesis_search;  // the thesis' search alone, no straightening
   thesis_search.hill_climbing.straighten_boundaries = false;
