@@ -59,7 +59,14 @@ class HillClimber {
         face_areas_(geometry::face_areas(mesh)),
         mean_edge_length_(geometry::mean_edge_length(mesh)),
         allowed_(static_cast<size_t>(mesh.n_faces()), kAllLabels),
-        frozen_(static_cast<size_t>(mesh.n_faces()), 0) {}
+        frozen_(static_cast<size_t>(mesh.n_faces()), 0) {
+    // The light straightening after each step (straighten_in_steps): two-chart moves only.
+    step_straightening_ = options.straightening;
+    step_straightening_.corner_moves = false;
+    step_straightening_.radii_in_edges = {3.0, 6.0};
+    step_straightening_.compactness_factors = {3.0};
+    step_straightening_.max_passes = 1;
+  }
 
   HillClimbingResult run(const Labeling& initial, const ProgressCallback& progress) {
     HillClimbingResult result;
@@ -100,13 +107,6 @@ class HillClimber {
         best_turning_points = std::min(best_turning_points, min_tp);
       }
       remember_if_best(branches);
-      if (options_.straighten_every > 0 && result.iterations % options_.straighten_every == 0 &&
-          straighten_into_all(branches, result, min_tp)) {
-        solved = find_solved(branches);
-        if (solved >= 0) break;
-        last_progress = result.iterations;
-        best_turning_points = std::min(best_turning_points, branches[0].n_turning_points);
-      }
       if (options_.strategy == HillClimbingStrategy::Auto &&
           result.iterations - last_progress >= options_.stall_iterations) {
         // Stalled: thaw the frozen charts around the turning points left, restart every
@@ -174,17 +174,6 @@ class HillClimber {
     if (!best_seen_ || better(best, *best_seen_)) best_seen_ = best;
   }
 
-  /// Straightens a copy of the best branch; if that beats every branch (`min_tp` turning
-  /// points), every branch continues from it. Returns true when it did.
-  bool straighten_into_all(std::vector<Branch>& branches, HillClimbingResult& result, int min_tp) const {
-    Branch candidate = branches[static_cast<size_t>(best_branch(branches))];
-    if (!candidate.valid) return false;
-    straighten(candidate, allowed_, result);
-    if (candidate.n_turning_points >= min_tp) return false;
-    for (auto& branch : branches) branch = candidate;
-    return true;
-  }
-
   /// Straightens the boundaries of a valid branch that still has turning points (faces
   /// barred by `allowed` stay). Returns true when the branch is solved.
   bool straighten(Branch& branch, const std::vector<std::uint8_t>& allowed, HillClimbingResult& result) const {
@@ -227,12 +216,8 @@ class HillClimber {
       evaluate(branch);
     }
     if (options_.straighten_in_steps && branch.valid && branch.n_turning_points > 0) {
-      BoundaryStraighteningOptions light = options_.straightening;
-      light.corner_moves = false;
-      light.radii_in_edges = {3.0, 6.0};
-      light.compactness_factors = {3.0};
-      light.max_passes = 1;
-      straighten_turning_points(mesh_, adjacency_, problem_, branch.labels, allowed_, options_.turning_points, light);
+      straighten_turning_points(mesh_, adjacency_, problem_, branch.labels, allowed_, options_.turning_points,
+                                step_straightening_);
       evaluate(branch);
     }
   }
@@ -312,6 +297,16 @@ class HillClimber {
     std::vector<int> seeds;
     std::vector<char> done(static_cast<size_t>(branch.analysis.n_charts()), 0);
     int dissolved = 0;
+    // Bars a chart's label on its faces (where another label is left) and seeds the re-cut.
+    auto dissolve = [&](int chart) {
+      const auto bit = static_cast<std::uint8_t>(1u << branch.analysis.chart_label[static_cast<size_t>(chart)]);
+      for (int f : branch.analysis.chart_faces[static_cast<size_t>(chart)]) {
+        if ((masks[static_cast<size_t>(f)] & ~bit) == 0) continue;
+        masks[static_cast<size_t>(f)] &= static_cast<std::uint8_t>(~bit);
+        seeds.push_back(f);
+      }
+      ++dissolved;
+    };
     for (size_t b = 0; b < branch.analysis.boundaries.size(); ++b) {
       if (branch.monotonicity[b].n_turning_points == 0) continue;
       const auto& boundary = branch.analysis.boundaries[b];
@@ -319,15 +314,7 @@ class HillClimber {
       const int chart = size(boundary.chart_a) <= size(boundary.chart_b) ? boundary.chart_a : boundary.chart_b;
       if (done[static_cast<size_t>(chart)]) continue;
       done[static_cast<size_t>(chart)] = 1;
-      const auto& faces = branch.analysis.chart_faces[static_cast<size_t>(chart)];
-      if (frozen_[static_cast<size_t>(faces.front())]) continue;
-      const auto bit = static_cast<std::uint8_t>(1u << branch.analysis.chart_label[static_cast<size_t>(chart)]);
-      for (int f : faces) {
-        if ((masks[static_cast<size_t>(f)] & ~bit) == 0) continue;
-        masks[static_cast<size_t>(f)] &= static_cast<std::uint8_t>(~bit);
-        seeds.push_back(f);
-      }
-      ++dissolved;
+      if (!frozen_[static_cast<size_t>(branch.analysis.chart_faces[static_cast<size_t>(chart)].front())]) dissolve(chart);
     }
     // Slivers (see is_sliver) go as well: they carry no structure, only constraints.
     for (int c = 0; c < branch.analysis.n_charts(); ++c) {
@@ -335,13 +322,7 @@ class HillClimber {
       if (done[static_cast<size_t>(c)] || frozen_[static_cast<size_t>(faces.front())] || !is_sliver(branch.analysis, c))
         continue;
       done[static_cast<size_t>(c)] = 1;
-      const auto bit = static_cast<std::uint8_t>(1u << branch.analysis.chart_label[static_cast<size_t>(c)]);
-      for (int f : faces) {
-        if ((masks[static_cast<size_t>(f)] & ~bit) == 0) continue;
-        masks[static_cast<size_t>(f)] &= static_cast<std::uint8_t>(~bit);
-        seeds.push_back(f);
-      }
-      ++dissolved;
+      dissolve(c);
     }
     if (seeds.empty()) return 0;
     auto region = grow_face_region(mesh_, adjacency_, seeds, 2);
@@ -506,6 +487,7 @@ class HillClimber {
   int previous_charts_ = 0;
   std::vector<FrozenChart> frozen_charts_;
   std::optional<Branch> best_seen_;
+  BoundaryStraighteningOptions step_straightening_;
 };
 
 }  // namespace

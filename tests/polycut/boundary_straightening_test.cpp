@@ -34,7 +34,9 @@ TEST(BoundaryStraightening, removes_the_turning_points_of_a_hook_and_keeps_the_c
   EXPECT_LE(after.n_charts, before.n_charts);
   // Only the +X side, where the hook is, changed.
   for (int f = 0; f < cube.mesh.n_faces(); ++f)
-    if (cube.cells[static_cast<size_t>(f)][0] != 0) EXPECT_EQ(labels(f), start(f));
+    if (cube.cells[static_cast<size_t>(f)][0] != 0) {
+      EXPECT_EQ(labels(f), start(f));
+    }
 }
 
 TEST(BoundaryStraightening, frozen_faces_never_change) {
@@ -50,7 +52,9 @@ TEST(BoundaryStraightening, frozen_faces_never_change) {
   const PolycubeEnergy problem(cube.mesh, adjacency, {});
   straighten_turning_points(cube.mesh, adjacency, problem, labels, allowed);
   for (int f = 0; f < cube.mesh.n_faces(); ++f)
-    if (cube.cells[static_cast<size_t>(f)][0] == 0) EXPECT_EQ(labels(f), start(f));
+    if (cube.cells[static_cast<size_t>(f)][0] == 0) {
+      EXPECT_EQ(labels(f), start(f));
+    }
   EXPECT_TRUE(summarize_labeling(cube.mesh, labels).valid);
 }
 

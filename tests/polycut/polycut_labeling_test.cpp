@@ -79,7 +79,9 @@ TEST(PolycutLabeling, too_coarse_mesh_is_refined) {
   const TriMesh coarse = test::voxel_surface({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, 1);
   const auto r = compute_polycube_labeling(coarse);
   expect_valid_and_monotone(r);
-  if (r.n_refinements > 0) EXPECT_EQ(r.surface.n_faces(), coarse.n_faces() << (2 * r.n_refinements));
+  if (r.n_refinements > 0) {
+    EXPECT_EQ(r.surface.n_faces(), coarse.n_faces() << (2 * r.n_refinements));
+  }
 }
 
 TEST(PolycutLabeling, open_or_nonmanifold_mesh_is_refused) {

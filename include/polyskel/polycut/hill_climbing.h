@@ -55,11 +55,6 @@ struct HillClimbingOptions {
   /// Beyond the thesis: at the start, on a stall and at the end, the best branch's turning
   /// points are straightened away (boundary_straightening.h). Off: the thesis' search alone.
   bool straighten_boundaries = true;
-  /// ... and every this many iterations, on a copy of the best branch that every branch
-  /// continues from when it has fewer turning points than all (0: only on stalls; measured
-  /// on the unconverged shared models, every 10 iterations was not better and slowed the
-  /// search down).
-  int straighten_every = 0;
   BoundaryStraighteningOptions straightening;
   /// Experimental: after each branch's re-cut, a light straightening (two-chart moves only,
   /// radius 3 and 6 edges), since the re-cut at the plain compactness reverts straightened
