@@ -60,6 +60,8 @@ nlohmann::json parameters_json(const PolycubeArguments& a) {
           {"compactness_sigma", o.graph_cut.compactness_sigma},
           {"area_weighted", o.graph_cut.area_weighted},
           {"turning_points_unary_sigma", o.hill_climbing.turning_points.unary_sigma},
+          {"small_chart_max_faces", o.small_charts.max_faces},
+          {"small_chart_max_area_fraction", o.small_charts.max_area_fraction},
           {"turning_points_binary_sigma", o.hill_climbing.turning_points.binary_sigma},
           {"turning_points_coarse_fraction", o.hill_climbing.turning_points.coarse_fraction},
           {"bias_delta", o.hill_climbing.bias_delta},
@@ -103,6 +105,7 @@ int run_polycube(PolycubeArguments& a) {
                              {"used_restart_strategy", result.hill_climbing.used_restart},
                              {"turning_points_straightened", result.hill_climbing.n_straightened},
                              {"stop_reason", result.hill_climbing.stop_reason}};
+  report["small_charts_removed"] = result.n_small_charts_removed;
   report["validity_repair"] = {{"rounds", result.repair.rounds},
                                {"corners_split", result.repair.corners_split},
                                {"charts_merged", result.repair.charts_merged}};
@@ -247,6 +250,9 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
       ->check(CLI::PositiveNumber)->capture_default_str();
   command->add_flag("--no-straightening{false}", hc.straighten_boundaries,
                     "the thesis' hill climbing alone, without boundary straightening");
+  command->add_option("--min-chart-faces", a->options.small_charts.max_faces,
+                      "dissolve valid charts of fewer triangles (and under 0.1% of the area) at the end; 0: keep all")
+      ->capture_default_str();
   command->add_flag("--straighten-steps", hc.straighten_in_steps,
                     "experimental: light straightening after every hill-climbing step");
   command->add_option("--hex-size", a->volume.quantization.hex_size,

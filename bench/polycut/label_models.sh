@@ -15,8 +15,8 @@ checker=$shared/tools/polycube_check.py
 py=/usr/bin/python3
 [ -f "$checker" ] || { echo "no ../shared: nothing to benchmark"; exit 0; }
 mkdir -p "$out"
-echo "| model | triangles | refined | charts | corners | TP before | TP after (ours) | checker valid | checker TP coarse | fidelity (deg) | seconds | status |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| model | triangles | refined | charts | smallest chart (faces) | corners | TP before | TP after (ours) | checker valid | checker TP coarse | fidelity (deg) | seconds | status |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for mesh in "$shared"/data/polycube/*.obj "$shared"/data/polycube/*.off "$shared"/data/cad/*.obj "$shared"/data/cad/*.off; do
   name=$(basename "$mesh")
   case "$name" in *lion_vase_poly*) continue;; esac
@@ -27,18 +27,21 @@ for mesh in "$shared"/data/polycube/*.obj "$shared"/data/polycube/*.off "$shared
   rc=$?
   secs=$(echo "$(date +%s.%N) - $start" | bc)
   if [ ! -f "$dir/report.json" ]; then
-    echo "| $name | | | | | | | | | | $(printf %.1f "$secs") | refused (rc $rc): $(head -c 120 "$dir.err") |"
+    echo "| $name | | | | | | | | | | | $(printf %.1f "$secs") | refused (rc $rc): $(head -c 120 "$dir.err") |"
     continue
   fi
   surface=$mesh
   [ -f "$dir/surface.obj" ] && surface=$dir/surface.obj
-  check=$($py "$checker" "$surface" "$dir/labeling.txt" 2>/dev/null)
-  $py - "$dir/report.json" "$check" "$name" "$secs" <<'PY'
-import json, sys
-r = json.load(open(sys.argv[1])); c = json.loads(sys.argv[2]) if sys.argv[2] else {}
+  $py "$checker" "$surface" "$dir/labeling.txt" --dump "$dir/check.json" > /dev/null 2>&1
+  $py - "$dir/report.json" "$dir/check.json" "$name" "$secs" <<'PY'
+import json, os, sys
+r = json.load(open(sys.argv[1]))
+c = json.load(open(sys.argv[2])) if os.path.exists(sys.argv[2]) else {}
+charts = c.get("details", {}).get("charts", [])
+smallest = min((chart["n_tris"] for chart in charts), default="")
 f = r["final"]
-print("| %s | %d | %s | %d | %d | %d | %d | %s | %s | %.1f | %.1f | %s |" % (
-    sys.argv[3], r["triangles"], r["refinements"] or "", f["charts"], f["corners"], r["initial"]["turning_points"],
+print("| %s | %d | %s | %d | %s | %d | %d | %d | %s | %s | %.1f | %.1f | %s |" % (
+    sys.argv[3], r["triangles"], r["refinements"] or "", f["charts"], smallest, f["corners"], r["initial"]["turning_points"],
     f["turning_points"], c.get("valid"), c.get("n_turning_points_coarse"), f["fidelity_mean_deg"],
     float(sys.argv[4]), r["status"]))
 PY

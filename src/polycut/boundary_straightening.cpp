@@ -2,7 +2,9 @@
 #include "polyskel/polycut/boundary_straightening.h"
 
 #include <algorithm>
+#include <optional>
 #include <queue>
+#include <utility>
 
 #include <fmt/ranges.h>
 
@@ -27,12 +29,17 @@ struct LabelingState {
         monotonicity(analyze_monotonicity(mesh, analysis, options)) {
     for (const auto& m : monotonicity) turning_points += m.n_turning_points;
   }
-  /// Is `candidate` better? Validity never lost, no chart created (small charts may be
-  /// absorbed by their neighbours), fewer turning points.
-  [[nodiscard]] bool improved_by(const LabelingState& candidate) const {
+  /// Is `candidate` better? Validity never lost, at most `new_charts_allowed` charts
+  /// created (small charts may be absorbed by their neighbours), fewer turning points.
+  [[nodiscard]] bool improved_by(const LabelingState& candidate, int new_charts_allowed = 0) const {
     if (analysis.valid() && !candidate.analysis.valid()) return false;
-    if (candidate.analysis.n_charts() > analysis.n_charts()) return false;
+    if (candidate.analysis.n_charts() > analysis.n_charts() + new_charts_allowed) return false;
     return candidate.turning_points < turning_points;
+  }
+  /// Charts with fewer than `faces` faces.
+  [[nodiscard]] int charts_smaller_than(size_t faces) const {
+    return static_cast<int>(std::count_if(analysis.chart_faces.begin(), analysis.chart_faces.end(),
+                                          [&](const auto& chart) { return chart.size() < faces; }));
   }
 };
 
@@ -76,6 +83,8 @@ class Straightener {
     ShrinkB,     ///< ... the second label
     Flip,        ///< ... both: the charts at the boundary's ends meet instead
     Dissolve,    ///< Recut among the labels of the charts reaching beyond the region only
+    Bridge,      ///< Recut with both labels of the boundary's axis added: a face of that axis
+                 ///< (the PolyCube face a turning boundary is missing) may grow there
   };
 
   /// Tries the moves on boundary b, smallest region and weakest compactness first; keeps the
@@ -92,7 +101,11 @@ class Straightener {
     const int label_b = state.analysis.chart_label[static_cast<size_t>(boundary.chart_b)];
     std::vector<char> on_boundary(static_cast<size_t>(mesh_.n_vertices()), 0);
     for (int v : boundary.vertices) on_boundary[static_cast<size_t>(v)] = 1;
-    for (Move move : {Move::Straighten, Move::Recut, Move::ShrinkA, Move::ShrinkB, Move::Flip, Move::Dissolve})
+    // A move that creates one chart (a PolyCube face the turning boundary was missing) is
+    // kept only when no move without one works, and only if that chart is not a sliver.
+    std::optional<std::pair<Labeling, LabelingState>> with_new_chart;
+    for (Move move : {Move::Straighten, Move::Recut, Move::ShrinkA, Move::ShrinkB, Move::Flip, Move::Dissolve,
+                       Move::Bridge})
       for (double radius : options_.radii_in_edges) {
         if (move != Move::Straighten && !options_.corner_moves) break;
         auto in_move = [&](int f) {
@@ -108,6 +121,7 @@ class Straightener {
           labels_in_move = labels_of_charts_crossing(state.analysis, region);
         else
           for (int f : region) labels_in_move |= static_cast<std::uint8_t>(1u << labels(f));
+        if (move == Move::Bridge) labels_in_move |= static_cast<std::uint8_t>(3u << (2 * boundary.axis));
         std::uint8_t barred = 0;
         if (move == Move::ShrinkA || move == Move::Flip) barred |= static_cast<std::uint8_t>(1u << label_a);
         if (move == Move::ShrinkB || move == Move::Flip) barred |= static_cast<std::uint8_t>(1u << label_b);
@@ -126,20 +140,115 @@ class Straightener {
             next = LabelingState(mesh_, adjacency_, candidate, turning_points_);
           }
           logger().trace("straightening: boundary {} move {} radius {} factor {} region {}: charts {} -> {}, valid {}, "
-                         "turning points {} -> {}", b, static_cast<int>(move), radius, factor, region.size(),
-                         state.analysis.n_charts(), next.analysis.n_charts(), next.analysis.valid(),
-                         state.turning_points, next.turning_points);
-          if (!state.improved_by(next)) continue;
+                         "turning points {} -> {}, small charts {} -> {}", b, static_cast<int>(move), radius, factor,
+                         region.size(), state.analysis.n_charts(), next.analysis.n_charts(), next.analysis.valid(),
+                         state.turning_points, next.turning_points, state.charts_smaller_than(options_.min_new_chart_faces),
+                         next.charts_smaller_than(options_.min_new_chart_faces));
+          if (!state.improved_by(next)) {
+            if (!with_new_chart && options_.allow_new_chart && state.improved_by(next, 1) &&
+                next.charts_smaller_than(options_.min_new_chart_faces) <=
+                    state.charts_smaller_than(options_.min_new_chart_faces))
+              with_new_chart.emplace(std::move(candidate), std::move(next));
+            continue;
+          }
           labels = std::move(candidate);
           state = std::move(next);
           ++result.moves_kept;
           return true;
         }
       }
+    if (with_new_chart) {
+      labels = std::move(with_new_chart->first);
+      state = std::move(with_new_chart->second);
+      ++result.moves_kept;
+      ++result.charts_created;
+      return true;
+    }
     logger().debug("straightening: boundary {} ({} | {}, {} edges, axis {}) keeps its turning points at {}", b,
                    label_name(label_a), label_name(label_b), boundary.edges.size(), boundary.axis,
                    fmt::join(turning, " "));
     return false;
+  }
+
+ public:
+  /// Dissolves the charts of fewer than `max_faces` faces covering less than `max_area` into
+  /// their neighbours, one at a time (smallest first), each kept only if the labelling stays
+  /// valid with no more turning points and fewer charts, fewer of them small. Returns how
+  /// many charts fewer the labelling has.
+  int remove_small_charts(Labeling& labels, size_t max_faces, double max_area) {
+    const Eigen::VectorXd areas = geometry::face_areas(mesh_);
+    LabelingState state(mesh_, adjacency_, labels, turning_points_);
+    const int charts_before = state.analysis.n_charts();
+    std::vector<char> tried(static_cast<size_t>(mesh_.n_faces()), 0);
+    while (true) {
+      const int chart = smallest_untried_chart(state.analysis, areas, max_faces, max_area, tried);
+      if (chart < 0) break;
+      const auto& faces = state.analysis.chart_faces[static_cast<size_t>(chart)];
+      for (int f : faces) tried[static_cast<size_t>(f)] = 1;
+      const int label = state.analysis.chart_label[static_cast<size_t>(chart)];
+      const auto bit = static_cast<std::uint8_t>(1u << label);
+      std::vector<int> seeds;
+      for (int f : faces)
+        for (int k = 0; k < 3; ++k) seeds.push_back(mesh_.F(f, k));
+      // Growing rings around the chart, re-cut among the labels found there with the chart's
+      // own label barred on it: a chart squeezed between opposite labels only goes when its
+      // neighbours can rearrange too.
+      bool gone = false;
+      for (double radius : options_.radii_in_edges) {
+        const auto region = region_near(seeds, radius * mean_edge_length_, [](int) { return true; });
+        std::uint8_t region_labels = 0;
+        for (int f : region) region_labels |= static_cast<std::uint8_t>(1u << labels(f));
+        for (double factor : options_.compactness_factors) {
+          Labeling candidate = labels;
+          // The chart's label is barred wherever another chart of that label does not already
+          // hold the face, so the chart cannot just move next door.
+          recut(candidate, region, region_labels, factor, [&](int f) {
+            const int owner = state.analysis.chart_of_face(f);
+            return owner == chart || labels(f) != label ? bit : std::uint8_t{0};
+          });
+          if (candidate == labels) continue;
+          LabelingState next(mesh_, adjacency_, candidate, turning_points_);
+          if (next.analysis.valid() && next.turning_points > state.turning_points &&
+              next.analysis.n_charts() < state.analysis.n_charts()) {
+            // The neighbours closed over the chart with a bend: straighten it out.
+            run(candidate);
+            next = LabelingState(mesh_, adjacency_, candidate, turning_points_);
+          }
+          logger().trace("small charts: chart {} ({} faces) radius {} factor {}: charts {} -> {}, small {} -> {}, "
+                         "valid {}, turning points {} -> {}", chart, faces.size(), radius, factor,
+                         state.analysis.n_charts(), next.analysis.n_charts(), state.charts_smaller_than(max_faces),
+                         next.charts_smaller_than(max_faces), next.analysis.valid(), state.turning_points,
+                         next.turning_points);
+          if (!next.analysis.valid() || next.turning_points > state.turning_points ||
+              next.analysis.n_charts() >= state.analysis.n_charts() ||
+              next.charts_smaller_than(max_faces) >= state.charts_smaller_than(max_faces))
+            continue;
+          labels = std::move(candidate);
+          state = std::move(next);
+          gone = true;
+          break;
+        }
+        if (gone) break;
+      }
+    }
+    return charts_before - state.analysis.n_charts();
+  }
+
+ private:
+  /// The smallest chart (fewest faces, then lowest index) under both limits whose faces were
+  /// not tried yet; -1 when none.
+  static int smallest_untried_chart(const ChartAnalysis& analysis, const Eigen::VectorXd& areas, size_t max_faces,
+                                    double max_area, const std::vector<char>& tried) {
+    int best = -1;
+    for (int c = 0; c < analysis.n_charts(); ++c) {
+      const auto& faces = analysis.chart_faces[static_cast<size_t>(c)];
+      if (faces.size() >= max_faces || tried[static_cast<size_t>(faces.front())]) continue;
+      double area = 0.0;
+      for (int f : faces) area += areas(f);
+      if (area >= max_area) continue;
+      if (best < 0 || faces.size() < analysis.chart_faces[static_cast<size_t>(best)].size()) best = c;
+    }
+    return best;
   }
 
   /// Labels of the charts that reach outside `region`: the charts wholly inside it (small
@@ -224,6 +333,18 @@ BoundaryStraighteningResult straighten_turning_points(const TriMesh& mesh,
                                                       const BoundaryStraighteningOptions& options) {
   Straightener straightener(mesh, adjacency, problem, allowed, turning_points, options);
   return straightener.run(labels);
+}
+
+int remove_small_charts(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency, const PolycubeEnergy& problem,
+                        Labeling& labels, const SmallChartOptions& options, const TurningPointOptions& turning_points) {
+  if (options.max_faces == 0) return 0;
+  BoundaryStraighteningOptions recut_options;
+  recut_options.radii_in_edges = options.radii_in_edges;
+  recut_options.compactness_factors = options.compactness_factors;
+  const std::vector<std::uint8_t> no_constraint;  // the straightener keeps a reference
+  Straightener straightener(mesh, adjacency, problem, no_constraint, turning_points, recut_options);
+  const double max_area = options.max_area_fraction * geometry::face_areas(mesh).sum();
+  return straightener.remove_small_charts(labels, options.max_faces, max_area);
 }
 
 }  // namespace polyskel::polycut

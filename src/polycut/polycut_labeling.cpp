@@ -80,6 +80,11 @@ void label_surface(const TriMesh& surface, const Labeling* start, const Polycube
   result.hill_climbing = hill_climb_labeling(surface, adjacency, problem, labels, options.hill_climbing, progress);
   result.stage_seconds.emplace_back("hill_climbing", timer.seconds());
   result.labels = result.hill_climbing.labels;
+  timer.reset();
+  result.n_small_charts_removed =
+      remove_small_charts(surface, adjacency, problem, result.labels, options.small_charts,
+                          options.hill_climbing.turning_points);
+  result.stage_seconds.emplace_back("small_charts", timer.seconds());
   result.final = summarize_labeling(surface, result.labels, options.hill_climbing.turning_points);
   result.converged = result.final.valid && result.final.n_turning_points == 0;
 }

@@ -68,3 +68,45 @@ TEST(BoundaryStraightening, leaves_a_monotone_labelling_alone) {
   EXPECT_EQ(stats.moves_tried, 0);
   EXPECT_EQ(labels, start);
 }
+
+namespace {
+
+/// A 6 x 6 x 1 slab with one voxel on top: the bump's four sides are valid charts of two
+/// triangles each (four neighbours: the bump's top, the slab's top, the two sides next to it).
+TriMesh slab_with_bump() {
+  std::vector<std::array<int, 3>> voxels;
+  for (int x = 0; x < 6; ++x)
+    for (int y = 0; y < 6; ++y) voxels.push_back({x, y, 0});
+  voxels.push_back({2, 2, 1});
+  return test::voxel_surface(voxels, 1);
+}
+
+}  // namespace
+
+TEST(SmallCharts, a_small_chart_the_geometry_supports_is_kept) {
+  // The bump's sides face their labels exactly: dissolving one would cost its whole fidelity
+  // and break validity, so nothing may change even when every chart counts as small.
+  const TriMesh mesh = slab_with_bump();
+  const auto adjacency = geometry::build_adjacency(mesh);
+  const PolycubeEnergy problem(mesh, adjacency, {});
+  Labeling labels = compute_closest_axis_labeling(mesh);
+  const auto before = summarize_labeling(mesh, labels);
+  ASSERT_TRUE(before.valid);
+  ASSERT_EQ(before.n_charts, 11);  // slab: 6; bump: top + 4 sides
+  const Labeling start = labels;
+  SmallChartOptions options;
+  options.max_area_fraction = 1.0;
+  EXPECT_EQ(remove_small_charts(mesh, adjacency, problem, labels, options), 0);
+  EXPECT_EQ(labels, start);
+}
+
+TEST(SmallCharts, nothing_is_small_on_a_coarse_cad_like_cube) {
+  // A 2-triangle face of a coarse cube covers 1/6 of the area: never small.
+  const TriMesh mesh = test::grid_cube(1);
+  const auto adjacency = geometry::build_adjacency(mesh);
+  const PolycubeEnergy problem(mesh, adjacency, {});
+  Labeling labels = compute_closest_axis_labeling(mesh);
+  const Labeling start = labels;
+  EXPECT_EQ(remove_small_charts(mesh, adjacency, problem, labels), 0);
+  EXPECT_EQ(labels, start);
+}

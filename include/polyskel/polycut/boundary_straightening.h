@@ -14,6 +14,7 @@
 /// (no chart created; small ones may be absorbed) and has fewer turning points in total;
 /// otherwise it is undone. Regions grow (several radii) until one works.
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -33,11 +34,17 @@ struct BoundaryStraighteningOptions {
   /// Also the moves that re-cut every chart near the turning point (corners move, flips,
   /// dissolving); false: only the two-chart straightening.
   bool corner_moves = true;
+  /// When no move keeps the chart count, accept one that creates a single chart (the
+  /// PolyCube face of the boundary's axis that the turn needs), provided the result has no
+  /// more charts of fewer than `min_new_chart_faces` faces than before (no new sliver).
+  bool allow_new_chart = true;
+  size_t min_new_chart_faces = 12;
 };
 
 struct BoundaryStraighteningResult {
   int moves_tried = 0;
   int moves_kept = 0;
+  int charts_created = 0;  ///< moves kept that created a chart (allow_new_chart)
   int turning_points_before = 0;
   int turning_points_after = 0;
 };
@@ -51,5 +58,27 @@ BoundaryStraighteningResult straighten_turning_points(const TriMesh& mesh,
                                                       const std::vector<std::uint8_t>& allowed,
                                                       const TurningPointOptions& turning_points = {},
                                                       const BoundaryStraighteningOptions& options = {});
+
+/// Beyond the thesis: the search can leave valid charts of a handful of triangles (a face of
+/// the PolyCube a few triangles wide, which the positioning cannot order and the hex mesh
+/// cannot resolve). A chart is small when it has fewer than `max_faces` faces AND covers
+/// less than `max_area_fraction` of the surface (so the few large triangles of a coarse CAD
+/// face never count as small).
+struct SmallChartOptions {
+  size_t max_faces = 12;            ///< 0: keep every chart
+  double max_area_fraction = 1e-3;
+  /// Rings around the chart (mean edge lengths) re-cut, in order, and the factors on c there;
+  /// a strong compactness would let a bumpy region fragment once the fidelity is weakened.
+  std::vector<double> radii_in_edges = {2.0, 4.0, 8.0};
+  std::vector<double> compactness_factors = {1.0, 2.0};
+};
+
+/// Dissolves small charts into their neighbours (a re-cut of the chart and a ring around it
+/// among the neighbours' labels), each removal kept only if the labelling stays valid with
+/// no more turning points, fewer charts and fewer small ones. Returns how many charts fewer
+/// the labelling has. Deterministic.
+int remove_small_charts(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency, const PolycubeEnergy& problem,
+                        Labeling& labels, const SmallChartOptions& options = {},
+                        const TurningPointOptions& turning_points = {});
 
 }  // namespace polyskel::polycut

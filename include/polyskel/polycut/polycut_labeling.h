@@ -13,6 +13,7 @@
 
 #include "polyskel/core/progress.h"
 #include "polyskel/core/timer.h"
+#include "polyskel/polycut/boundary_straightening.h"
 #include "polyskel/polycut/graphcut_labeling.h"
 #include "polyskel/polycut/hill_climbing.h"
 #include "polyskel/polycut/validity_repair.h"
@@ -23,6 +24,7 @@ struct PolycubeLabelingOptions {
   GraphCutLabelingOptions graph_cut;
   ValidityRepairOptions repair;
   HillClimbingOptions hill_climbing;
+  SmallChartOptions small_charts;   ///< beyond the thesis: charts of a few triangles dissolved at the end
   bool refine_when_needed = true;   ///< 1-to-4 refinement when no valid labelling is found
   int max_refinements = 3;
   /// Only meshes this coarse are refined: a fine mesh that fails needs a better search, not
@@ -60,6 +62,7 @@ struct PolycubeLabelingResult {
   LabelingSummary initial;         ///< after the first graph cut
   LabelingSummary final;
   HillClimbingResult hill_climbing;
+  int n_small_charts_removed = 0;  ///< charts dissolved after the search (SmallChartOptions)
   ValidityRepairStats repair;
   StageTimes stage_seconds;
 };
