@@ -52,6 +52,7 @@ nlohmann::json to_json(const SkeletonCommandOptions& o, const skeleton::Skeleton
                     {"pruned_branches", a.pruned_branches},
                     {"bridges", a.bridges},
                     {"gaps_closed", a.gaps_closed},
+                    {"leaves_joined", a.leaves_joined},
                     {"unique_points", a.unique_points},
                     {"occlusion_free_points", a.occlusion_free_points}};
   else

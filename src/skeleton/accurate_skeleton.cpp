@@ -13,7 +13,9 @@
 #include <queue>
 #include <unordered_map>
 
+#include "detail/solid_probe.h"
 #include "polyskel/core/error.h"
+#include "polyskel/geometry/topology_report.h"
 #include "polyskel/render/rasterizer.h"
 
 namespace polyskel::skeleton {
@@ -44,6 +46,7 @@ void AccurateSkeletonOptions::validate() const {
   if (!(prune_length >= 0.0)) fail("prune_length must be >= 0");
   if (!(bridge_length >= 0.0)) fail("bridge_length must be >= 0");
   if (!(gap_length >= 0.0)) fail("gap_length must be >= 0");
+  if (!(join_inside_fraction >= 0.0 && join_inside_fraction <= 1.0)) fail("join_inside_fraction must be in [0, 1]");
   if (smoothing_iterations < 0 || smoothing_iterations > 1000) fail("smoothing_iterations must be in [0, 1000]");
 }
 
@@ -331,10 +334,433 @@ void mls_project(Eigen::MatrixX3d& P, double h, int iterations) {
   }
 }
 
+
+// ---------------------------------------------------------------- curve graph (§5.2.5)
+struct E {
+  double len;
+  int a, b;
+};
+
+// Nodes with positions and thickness, weighted adjacency, and the nodes still in use.
+struct WorkGraph {
+  std::vector<Vec3> X;
+  std::vector<double> R;
+  std::vector<std::vector<std::pair<int, double>>> adj;
+  std::vector<char> alive;
+
+  [[nodiscard]] int size() const { return static_cast<int>(X.size()); }
+  [[nodiscard]] const Vec3& x(int u) const { return X[static_cast<std::size_t>(u)]; }
+  [[nodiscard]] double r(int u) const { return R[static_cast<std::size_t>(u)]; }
+  [[nodiscard]] bool live(int u) const { return alive[static_cast<std::size_t>(u)] != 0; }
+  [[nodiscard]] int degree(int u) const {
+    int d = 0;
+    for (auto [v, len] : adj[static_cast<std::size_t>(u)]) d += live(v) ? 1 : 0;
+    return d;
+  }
+  [[nodiscard]] std::vector<int> neighbours(int u) const {
+    std::vector<int> out;
+    for (auto [v, len] : adj[static_cast<std::size_t>(u)])
+      if (live(v)) out.push_back(v);
+    return out;
+  }
+  void link(int a, int b) {
+    const double len = (x(a) - x(b)).norm();
+    adj[static_cast<std::size_t>(a)].emplace_back(b, len);
+    adj[static_cast<std::size_t>(b)].emplace_back(a, len);
+  }
+  int add_node(const Vec3& p, double radius) {
+    X.push_back(p);
+    R.push_back(radius);
+    adj.emplace_back();
+    alive.push_back(1);
+    return size() - 1;
+  }
+  // Links a to b through the given interior points (new nodes).
+  void add_chain(int a, const std::vector<Vec3>& interior, int b) {
+    const double r0 = r(a), r1 = r(b);
+    int last = a;
+    for (std::size_t k = 0; k < interior.size(); ++k) {
+      const double t = static_cast<double>(k + 1) / static_cast<double>(interior.size() + 1);
+      const int id = add_node(interior[k], (1 - t) * r0 + t * r1);
+      link(last, id);
+      last = id;
+    }
+    link(last, b);
+  }
+  // True when a path of live nodes from s to t is shorter than `limit`.
+  [[nodiscard]] bool path_shorter_than(int s, int t, double limit) const {
+    std::unordered_map<int, double> dist;
+    using QE = std::pair<double, int>;
+    std::priority_queue<QE, std::vector<QE>, std::greater<>> q;
+    dist[s] = 0.0;
+    q.emplace(0.0, s);
+    while (!q.empty()) {
+      auto [d, u] = q.top();
+      q.pop();
+      if (d > dist[u]) continue;
+      if (u == t) return true;
+      for (auto [v, len] : adj[static_cast<std::size_t>(u)]) {
+        const double nd = d + len;
+        if (!live(v) || nd > limit) continue;
+        auto it = dist.find(v);
+        if (it == dist.end() || nd < it->second) {
+          dist[v] = nd;
+          q.emplace(nd, v);
+        }
+      }
+    }
+    return false;
+  }
+  // Component label per node (live nodes only; -1 for the others).
+  [[nodiscard]] std::vector<int> components(int* count = nullptr) const {
+    UnionFind cu(size());
+    for (int u = 0; u < size(); ++u)
+      if (live(u))
+        for (auto [v, len] : adj[static_cast<std::size_t>(u)])
+          if (live(v)) cu.unite(u, v);
+    std::vector<int> label(static_cast<std::size_t>(size()), -1);
+    std::unordered_map<int, int> ids;
+    for (int u = 0; u < size(); ++u)
+      if (live(u)) label[static_cast<std::size_t>(u)] = ids.try_emplace(cu.find(u), static_cast<int>(ids.size())).first->second;
+    if (count) *count = static_cast<int>(ids.size());
+    return label;
+  }
+  // First Betti number E - V + C of the live graph.
+  [[nodiscard]] int cycle_rank() const {
+    int c = 0, v = 0;
+    long long e2 = 0;
+    static_cast<void>(components(&c));
+    for (int u = 0; u < size(); ++u)
+      if (live(u)) {
+        ++v;
+        e2 += degree(u);
+      }
+    return static_cast<int>(e2 / 2) - v + c;
+  }
+};
+
+// The number of loops the shape allows (its genus), when known.
+struct ShapeBudget {
+  int max_loops = -1;
+  [[nodiscard]] bool allows_loop(const WorkGraph& w) const { return max_loops < 0 || w.cycle_rank() < max_loops; }
+};
+
+// Prunes leaf branches (leaf -> first joint) shorter than prune_length x the joint's
+// thickness, repeatedly. Returns the number pruned.
+int prune_short_branches(WorkGraph& w, double prune_length) {
+  int pruned = 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int s = 0; s < w.size(); ++s) {
+      if (!w.live(s) || w.degree(s) != 1) continue;
+      std::vector<int> path{s};
+      double len = 0.0;
+      int prev = -1, cur = s;
+      while (true) {
+        int nxt = -1;
+        double step = 0.0;
+        for (auto [v, l] : w.adj[static_cast<std::size_t>(cur)])
+          if (w.live(v) && v != prev) {
+            nxt = v;
+            step = l;
+            break;
+          }
+        if (nxt < 0) break;
+        len += step;
+        if (w.degree(nxt) >= 3) {
+          if (len < prune_length * w.r(nxt)) {
+            for (int u : path) w.alive[static_cast<std::size_t>(u)] = 0;
+            ++pruned;
+            changed = true;
+          }
+          break;
+        }
+        if (w.degree(nxt) == 1) break;  // an isolated chain: keep it
+        path.push_back(nxt);
+        prev = cur;
+        cur = nxt;
+      }
+    }
+  }
+  return pruned;
+}
+
+// Components with fewer than 3 nodes or an extent below twice their thickness are noise,
+// except the largest one (a compact shape, e.g. a fist, has a skeleton shorter than its
+// thickness).
+void drop_tiny_components(WorkGraph& w) {
+  const std::vector<int> label = w.components();
+  std::map<int, std::vector<int>> comp;
+  for (int u = 0; u < w.size(); ++u)
+    if (label[static_cast<std::size_t>(u)] >= 0) comp[label[static_cast<std::size_t>(u)]].push_back(u);
+  std::size_t largest = 0;
+  for (const auto& [c, members] : comp) largest = std::max(largest, members.size());
+  bool kept_largest = false;
+  for (const auto& [c, members] : comp) {
+    if (!kept_largest && members.size() == largest) {
+      kept_largest = true;
+      continue;
+    }
+    double ext = 0.0, rm = 0.0;
+    for (int u : members) {
+      ext = std::max(ext, (w.x(u) - w.x(members[0])).norm());
+      rm = std::max(rm, w.r(u));
+    }
+    if (members.size() < 3 || ext < 2.0 * rm)
+      for (int u : members) w.alive[static_cast<std::size_t>(u)] = 0;
+  }
+}
+
+// A leaf with the branch behind it: the nodes walked back over 3 thicknesses.
+struct Leaf {
+  int node;
+  Vec3 tangent;             // pointing out of the branch
+  std::vector<int> path;    // nodes from the leaf back into the branch
+  std::vector<double> arc;  // their arclength from the leaf
+};
+
+std::vector<Leaf> find_leaves(const WorkGraph& w) {
+  std::vector<Leaf> leaves;
+  for (int u = 0; u < w.size(); ++u) {
+    if (!w.live(u) || w.degree(u) != 1) continue;
+    std::vector<int> path{u};
+    std::vector<double> arc{0.0};
+    int prev = u, cur = u;
+    while (arc.back() < 3.0 * w.r(u)) {
+      int nxt = -1;
+      for (int v : w.neighbours(cur))
+        if (v != prev) nxt = v;
+      if (nxt < 0) break;
+      arc.push_back(arc.back() + (w.x(nxt) - w.x(cur)).norm());
+      path.push_back(nxt);
+      prev = cur;
+      cur = nxt;
+      if (w.degree(cur) != 2) break;
+    }
+    if (path.size() < 3) continue;
+    leaves.push_back({u, (w.x(u) - w.x(path.back())).normalized(), path, arc});
+  }
+  return leaves;
+}
+
+// The curves added to the cloud's graph where the cloud has holes: occlusion gaps between
+// facing leaves, leaves joined to the branch they point at, bridges between components and
+// loops the cloud missed. With a shape test, every added curve must lie inside the shape, and
+// no addition makes more loops than the shape's genus.
+struct CurveJoiner {
+  WorkGraph& w;
+  const AccurateSkeletonOptions& o;
+  const ShapeConstraints& shape;
+  double spacing;
+
+  [[nodiscard]] bool inside(const Vec3& a, const Vec3& b) const {
+    return !shape.inside_fraction || shape.inside_fraction(a, b) >= o.join_inside_fraction;
+  }
+  [[nodiscard]] bool inside(const std::vector<Vec3>& polyline) const {
+    for (std::size_t k = 1; k < polyline.size(); ++k)
+      if (!inside(polyline[k - 1], polyline[k])) return false;
+    return true;
+  }
+  // An addition between a and b is fine for the topology: it joins two components, or it
+  // closes a cycle around a hole (longer than loop_length x thickness) the budget allows.
+  [[nodiscard]] bool topology_allows(int a, int b, double added_length, const ShapeBudget& budget) const {
+    const std::vector<int> label = w.components();
+    if (label[static_cast<std::size_t>(a)] != label[static_cast<std::size_t>(b)]) return true;
+    const double limit = o.loop_length * std::max(w.r(a), w.r(b)) - added_length;
+    if (limit > 0.0 && w.path_shorter_than(a, b, limit)) return false;
+    return budget.allows_loop(w);
+  }
+  [[nodiscard]] std::vector<Vec3> straight(const Vec3& a, const Vec3& b) const {
+    const int pieces = std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing)));
+    std::vector<Vec3> pts;
+    for (int k = 1; k < pieces; ++k) pts.push_back(a + (b - a) * (static_cast<double>(k) / pieces));
+    return pts;
+  }
+
+  // Two leaves facing each other closer than gap_length x thickness: a cubic fitted to both
+  // branch ends (parts of the axis hidden in every view, e.g. where helix turns overlap).
+  int close_gaps(const ShapeBudget& budget) const {
+    const std::vector<Leaf> leaves = find_leaves(w);
+    struct Cand {
+      double d;
+      int i, j;
+    };
+    std::vector<Cand> cand;
+    for (int i = 0; i < static_cast<int>(leaves.size()); ++i)
+      for (int j = i + 1; j < static_cast<int>(leaves.size()); ++j) {
+        const Leaf &A = leaves[static_cast<std::size_t>(i)], &B = leaves[static_cast<std::size_t>(j)];
+        const Vec3 ab = w.x(B.node) - w.x(A.node);
+        const double d = ab.norm();
+        if (d > o.gap_length * std::max(w.r(A.node), w.r(B.node)) || d <= 0.0) continue;
+        const Vec3 c = ab / d;
+        if (A.tangent.dot(c) < 0.5 || -B.tangent.dot(c) < 0.5) continue;
+        cand.push_back({d, i, j});
+      }
+    std::sort(cand.begin(), cand.end(), [](const Cand& x, const Cand& y) {
+      return x.d < y.d || (x.d == y.d && (x.i < y.i || (x.i == y.i && x.j < y.j)));
+    });
+    std::vector<char> used(leaves.size(), 0);
+    int gaps = 0;
+    for (const Cand& c : cand) {
+      if (used[static_cast<std::size_t>(c.i)] || used[static_cast<std::size_t>(c.j)]) continue;
+      const Leaf &A = leaves[static_cast<std::size_t>(c.i)], &B = leaves[static_cast<std::size_t>(c.j)];
+      const std::vector<Vec3> curve = gap_curve(A, B, c.d);
+      std::vector<Vec3> polyline{w.x(A.node)};
+      polyline.insert(polyline.end(), curve.begin(), curve.end());
+      polyline.push_back(w.x(B.node));
+      if (!inside(polyline) || !topology_allows(A.node, B.node, c.d, budget)) continue;
+      used[static_cast<std::size_t>(c.i)] = used[static_cast<std::size_t>(c.j)] = 1;
+      w.add_chain(A.node, curve, B.node);
+      ++gaps;
+    }
+    return gaps;
+  }
+
+  // One cubic per coordinate, least squares over both branch ends parametrised by arclength
+  // (A's end at s <= 0, B's at s >= d): an interpolation across the gap, not an extrapolation.
+  [[nodiscard]] std::vector<Vec3> gap_curve(const Leaf& A, const Leaf& B, double d) const {
+    Eigen::MatrixXd M(static_cast<Eigen::Index>(A.path.size() + B.path.size()), 4);
+    Eigen::MatrixXd Y(M.rows(), 3);
+    Eigen::Index row = 0;
+    const auto add = [&](double sv, const Vec3& p) {
+      const double u = sv / d;
+      M.row(row) << 1.0, u, u * u, u * u * u;
+      Y.row(row++) = p.transpose();
+    };
+    for (std::size_t k = 0; k < A.path.size(); ++k) add(-A.arc[k], w.x(A.path[k]));
+    for (std::size_t k = 0; k < B.path.size(); ++k) add(d + B.arc[k], w.x(B.path[k]));
+    const Eigen::MatrixXd coef = (M.transpose() * M).ldlt().solve(M.transpose() * Y);
+    const int pieces = std::max(1, static_cast<int>(std::ceil(d / spacing)));
+    std::vector<Vec3> pts;
+    for (int k = 1; k < pieces; ++k) {
+      const double t = static_cast<double>(k) / pieces;
+      pts.emplace_back((coef.row(0) + t * coef.row(1) + t * t * coef.row(2) + t * t * t * coef.row(3)).transpose());
+    }
+    return pts;
+  }
+
+  // A leaf that points at another branch (within 60 degrees) closer than gap_length x
+  // thickness, through the inside of the shape, is joined to that branch's nearest node: the
+  // cloud thins out at joints (§5.2.5), so branches often stop short of them.
+  int join_leaves(const ShapeBudget& budget) const {
+    if (!shape.inside_fraction) return 0;
+    const std::vector<Leaf> leaves = find_leaves(w);
+    std::vector<E> cand;  // len, leaf index, target node
+    for (int i = 0; i < static_cast<int>(leaves.size()); ++i) {
+      const Leaf& L = leaves[static_cast<std::size_t>(i)];
+      for (int v = 0; v < w.size(); ++v) {
+        if (!w.live(v) || std::find(L.path.begin(), L.path.end(), v) != L.path.end()) continue;
+        const Vec3 lv = w.x(v) - w.x(L.node);
+        const double d = lv.norm();
+        if (d <= 0.0 || d > o.gap_length * std::max(w.r(L.node), w.r(v))) continue;
+        if (L.tangent.dot(lv) < 0.5 * d) continue;
+        cand.push_back({d, i, v});
+      }
+    }
+    std::sort(cand.begin(), cand.end(), [](const E& x, const E& y) {
+      return x.len < y.len || (x.len == y.len && (x.a < y.a || (x.a == y.a && x.b < y.b)));
+    });
+    std::vector<char> done(leaves.size(), 0);
+    int joins = 0;
+    for (const E& c : cand) {
+      const Leaf& L = leaves[static_cast<std::size_t>(c.a)];
+      if (done[static_cast<std::size_t>(c.a)] || w.degree(L.node) != 1) continue;
+      if (!inside(w.x(L.node), w.x(c.b)) || !topology_allows(L.node, c.b, c.len, budget)) continue;
+      w.add_chain(L.node, straight(w.x(L.node), w.x(c.b)), c.b);
+      done[static_cast<std::size_t>(c.a)] = 1;
+      ++joins;
+    }
+    return joins;
+  }
+
+  // Components joined by straight bridges, nearest node pairs first (Kruskal on components):
+  // through the inside of the shape when a shape test is given, else within
+  // bridge_length x thickness.
+  int bridge_components(double pixel) const {
+    int n_comp = 0;
+    const std::vector<int> label = w.components(&n_comp);
+    if (n_comp < 2) return 0;
+    UnionFind cu(n_comp);
+    // Per node, its nearest node in each other component.
+    std::vector<E> cand;
+    std::vector<E> best(static_cast<std::size_t>(n_comp));
+    for (int u = 0; u < w.size(); ++u) {
+      if (!w.live(u)) continue;
+      std::fill(best.begin(), best.end(), E{std::numeric_limits<double>::infinity(), -1, -1});
+      for (int v = 0; v < w.size(); ++v) {
+        const int c = label[static_cast<std::size_t>(v)];
+        if (c < 0 || c == label[static_cast<std::size_t>(u)]) continue;
+        const double d = (w.x(u) - w.x(v)).norm();
+        if (d < best[static_cast<std::size_t>(c)].len) best[static_cast<std::size_t>(c)] = {d, std::min(u, v), std::max(u, v)};
+      }
+      for (const E& e : best)
+        if (e.a >= 0) cand.push_back(e);
+    }
+    std::sort(cand.begin(), cand.end(), [](const E& x, const E& y) {
+      return x.len < y.len || (x.len == y.len && (x.a < y.a || (x.a == y.a && x.b < y.b)));
+    });
+    int bridges = 0;
+    const auto bridge = [&](const E& e) {
+      w.add_chain(e.a, straight(w.x(e.a), w.x(e.b)), e.b);
+      ++bridges;
+    };
+    if (shape.inside_fraction) {
+      // Pairs failing the inside test are many where two branches run side by side; a
+      // component pair is given up after a number of failures (the fallback below joins it).
+      std::map<std::pair<int, int>, int> failures;
+      for (const E& e : cand) {
+        const int ca = cu.find(label[static_cast<std::size_t>(e.a)]), cb = cu.find(label[static_cast<std::size_t>(e.b)]);
+        if (ca == cb) continue;
+        int& f = failures[std::minmax(ca, cb)];
+        if (f >= 64) continue;
+        if (!inside(w.x(e.a), w.x(e.b))) {
+          ++f;
+          continue;
+        }
+        cu.unite(ca, cb);
+        bridge(e);
+      }
+    }
+    for (const E& e : cand) {
+      const double lim = std::max(o.bridge_length * std::max(w.r(e.a), w.r(e.b)), pixel);
+      if (e.len > lim) break;
+      if (cu.unite(label[static_cast<std::size_t>(e.a)], label[static_cast<std::size_t>(e.b)])) bridge(e);
+    }
+    return bridges;
+  }
+
+  // Loops the shape has and the graph still misses: node pairs closer than gap_length x
+  // thickness, joined through the inside, whose graph path is longer than loop_length x
+  // thickness, nearest first.
+  int recover_loops(const ShapeBudget& budget) const {
+    if (!shape.inside_fraction || budget.max_loops < 0 || !budget.allows_loop(w)) return 0;
+    std::vector<E> cand;
+    for (int u = 0; u < w.size(); ++u)
+      for (int v = u + 1; v < w.size(); ++v) {
+        if (!w.live(u) || !w.live(v)) continue;
+        const double d = (w.x(u) - w.x(v)).norm();
+        if (d <= o.gap_length * std::max(w.r(u), w.r(v))) cand.push_back({d, u, v});
+      }
+    std::sort(cand.begin(), cand.end(), [](const E& x, const E& y) {
+      return x.len < y.len || (x.len == y.len && (x.a < y.a || (x.a == y.a && x.b < y.b)));
+    });
+    int added = 0;
+    for (const E& e : cand) {
+      if (!budget.allows_loop(w)) break;
+      const double limit = o.loop_length * std::max(w.r(e.a), w.r(e.b));
+      if (w.path_shorter_than(e.a, e.b, limit) || !inside(w.x(e.a), w.x(e.b))) continue;
+      w.add_chain(e.a, straight(w.x(e.a), w.x(e.b)), e.b);
+      ++added;
+    }
+    return added;
+  }
+};
+
 }  // namespace
 
 SkeletonGraph curves_from_cloud(const Eigen::MatrixX3d& points, const Eigen::VectorXd& radius, double pixel,
-                                const AccurateSkeletonOptions& o, AccurateSkeletonStats* stats) {
+                                const AccurateSkeletonOptions& o, AccurateSkeletonStats* stats,
+                                const ShapeConstraints& shape) {
   SkeletonGraph g;
   g.nodes.resize(0, 3);
   g.radius.resize(0);
@@ -390,258 +816,56 @@ SkeletonGraph curves_from_cloud(const Eigen::MatrixX3d& points, const Eigen::Vec
         links[{a, b}] = (X[static_cast<std::size_t>(a)] - X[static_cast<std::size_t>(b)]).norm();
       });
   }
-  struct E {
-    double len;
-    int a, b;
-  };
   std::vector<E> edges;
   for (const auto& [ab, len] : links) edges.push_back({len, ab.first, ab.second});
   std::sort(edges.begin(), edges.end(), [](const E& x, const E& y) {
     return x.len < y.len || (x.len == y.len && (x.a < y.a || (x.a == y.a && x.b < y.b)));
   });
-  // Spanning forest.
-  std::vector<std::vector<std::pair<int, double>>> adj(static_cast<std::size_t>(N));
+  // Spanning forest, then the links that close a long cycle (loops).
+  WorkGraph w{std::move(X), std::move(R), {}, std::vector<char>(static_cast<std::size_t>(N), 1)};
+  w.adj.resize(static_cast<std::size_t>(N));
   UnionFind uf(N);
   std::vector<E> rest;
   for (const E& e : edges) {
-    if (uf.unite(e.a, e.b)) {
-      adj[static_cast<std::size_t>(e.a)].emplace_back(e.b, e.len);
-      adj[static_cast<std::size_t>(e.b)].emplace_back(e.a, e.len);
-    } else {
+    if (uf.unite(e.a, e.b))
+      w.link(e.a, e.b);
+    else
       rest.push_back(e);
-    }
   }
-  // Loops: a link is put back when the graph path between its ends is longer than
-  // loop_length x thickness (the cycle goes around a hole, not across a tube).
-  const auto graph_distance_exceeds = [&](int s, int t, double limit) {
-    std::unordered_map<int, double> dist;
-    using QE = std::pair<double, int>;
-    std::priority_queue<QE, std::vector<QE>, std::greater<>> q;
-    dist[s] = 0.0;
-    q.emplace(0.0, s);
-    while (!q.empty()) {
-      auto [d, u] = q.top();
-      q.pop();
-      if (d > dist[u]) continue;
-      if (u == t) return false;
-      for (auto [v, w] : adj[static_cast<std::size_t>(u)]) {
-        const double nd = d + w;
-        if (nd > limit) continue;
-        auto it = dist.find(v);
-        if (it == dist.end() || nd < it->second) {
-          dist[v] = nd;
-          q.emplace(nd, v);
-        }
-      }
-    }
-    return true;
-  };
+  ShapeBudget budget{shape.max_loops};
   int loops = 0;
   for (const E& e : rest) {
-    const double limit = o.loop_length * std::max(R[static_cast<std::size_t>(e.a)], R[static_cast<std::size_t>(e.b)]);
-    if (graph_distance_exceeds(e.a, e.b, limit)) {
-      adj[static_cast<std::size_t>(e.a)].emplace_back(e.b, e.len);
-      adj[static_cast<std::size_t>(e.b)].emplace_back(e.a, e.len);
+    if (!budget.allows_loop(w)) break;
+    const double limit = o.loop_length * std::max(w.R[static_cast<std::size_t>(e.a)], w.R[static_cast<std::size_t>(e.b)]);
+    if (!w.path_shorter_than(e.a, e.b, limit)) {
+      w.link(e.a, e.b);
       ++loops;
     }
   }
-  std::vector<char> alive(static_cast<std::size_t>(N), 1);
-  const auto degree = [&](int u) {
-    int d = 0;
-    for (auto [v, w] : adj[static_cast<std::size_t>(u)]) d += alive[static_cast<std::size_t>(v)] ? 1 : 0;
-    return d;
-  };
-  // Prune short leaf branches (leaf -> first joint), repeatedly.
-  int pruned = 0;
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (int s = 0; s < N; ++s) {
-      if (!alive[static_cast<std::size_t>(s)] || degree(s) != 1) continue;
-      std::vector<int> path{s};
-      double len = 0.0;
-      int prev = -1, cur = s;
-      while (true) {
-        int nxt = -1;
-        double w = 0.0;
-        for (auto [v, ww] : adj[static_cast<std::size_t>(cur)])
-          if (alive[static_cast<std::size_t>(v)] && v != prev) {
-            nxt = v;
-            w = ww;
-            break;
-          }
-        if (nxt < 0) break;
-        len += w;
-        if (degree(nxt) >= 3) {
-          if (len < o.prune_length * R[static_cast<std::size_t>(nxt)]) {
-            for (int u : path) alive[static_cast<std::size_t>(u)] = 0;
-            ++pruned;
-            changed = true;
-          }
-          break;
-        }
-        if (degree(nxt) == 1) break;  // an isolated chain: keep it
-        path.push_back(nxt);
-        prev = cur;
-        cur = nxt;
-      }
-    }
-  }
-  // Occlusion gaps: two leaves facing each other closer than gap_length x thickness are
-  // joined by a curve fitted to both branch ends.
-  int gaps = 0;
-  {
-    const auto alive_nb = [&](int u) {
-      std::vector<int> v;
-      for (auto [w, len] : adj[static_cast<std::size_t>(u)])
-        if (alive[static_cast<std::size_t>(w)]) v.push_back(w);
-      return v;
-    };
-    struct Leaf {
-      int node;
-      Vec3 tangent;  // pointing out of the branch
-      std::vector<int> path;    // nodes from the leaf back into the branch
-      std::vector<double> arc;  // their arclength from the leaf
-    };
-    std::vector<Leaf> leaves;
-    for (int u = 0; u < N; ++u) {
-      if (!alive[static_cast<std::size_t>(u)] || degree(u) != 1) continue;
-      // Walk back 3 thicknesses; the facing test uses the chord direction, the gap curve
-      // the nodes walked (see below).
-      std::vector<int> path{u};
-      std::vector<double> arc{0.0};
-      int prev = u, cur = u;
-      while (arc.back() < 3.0 * R[static_cast<std::size_t>(u)]) {
-        int nxt = -1;
-        for (int w : alive_nb(cur))
-          if (w != prev) nxt = w;
-        if (nxt < 0) break;
-        arc.push_back(arc.back() + (X[static_cast<std::size_t>(nxt)] - X[static_cast<std::size_t>(cur)]).norm());
-        path.push_back(nxt);
-        prev = cur;
-        cur = nxt;
-        if (degree(cur) != 2) break;
-      }
-      if (path.size() < 3) continue;
-      leaves.push_back({u, (X[static_cast<std::size_t>(u)] - X[static_cast<std::size_t>(path.back())]).normalized(), path, arc});
-    }
-    struct Cand {
-      double d;
-      int i, j;
-    };
-    std::vector<Cand> cand;
-    for (int i = 0; i < static_cast<int>(leaves.size()); ++i)
-      for (int j = i + 1; j < static_cast<int>(leaves.size()); ++j) {
-        const Leaf &A = leaves[static_cast<std::size_t>(i)], &B = leaves[static_cast<std::size_t>(j)];
-        const Vec3 ab = X[static_cast<std::size_t>(B.node)] - X[static_cast<std::size_t>(A.node)];
-        const double d = ab.norm();
-        const double reach = o.gap_length * std::max(R[static_cast<std::size_t>(A.node)], R[static_cast<std::size_t>(B.node)]);
-        if (d > reach || d <= 0.0) continue;
-        const Vec3 c = ab / d;
-        if (A.tangent.dot(c) < 0.5 || -B.tangent.dot(c) < 0.5) continue;
-        cand.push_back({d, i, j});
-      }
-    std::sort(cand.begin(), cand.end(), [](const Cand& x, const Cand& y) { return x.d < y.d; });
-    std::vector<char> used(leaves.size(), 0);
-    for (const Cand& c : cand) {
-      if (used[static_cast<std::size_t>(c.i)] || used[static_cast<std::size_t>(c.j)]) continue;
-      used[static_cast<std::size_t>(c.i)] = used[static_cast<std::size_t>(c.j)] = 1;
-      const Leaf &A = leaves[static_cast<std::size_t>(c.i)], &B = leaves[static_cast<std::size_t>(c.j)];
-      // Gap curve: one cubic per coordinate, least squares over both branch ends
-      // parametrised by arclength (A's end at s <= 0, B's at s >= d): an interpolation across
-      // the gap, not an extrapolation from one side.
-      Eigen::MatrixXd M(static_cast<Eigen::Index>(A.path.size() + B.path.size()), 4);
-      Eigen::MatrixXd Y(M.rows(), 3);
-      Eigen::Index row = 0;
-      const auto add = [&](double sv, const Vec3& x) {
-        const double u = sv / c.d;
-        M.row(row) << 1.0, u, u * u, u * u * u;
-        Y.row(row++) = x.transpose();
-      };
-      for (std::size_t k = 0; k < A.path.size(); ++k) add(-A.arc[k], X[static_cast<std::size_t>(A.path[k])]);
-      for (std::size_t k = 0; k < B.path.size(); ++k) add(c.d + B.arc[k], X[static_cast<std::size_t>(B.path[k])]);
-      const Eigen::MatrixXd coef = (M.transpose() * M).ldlt().solve(M.transpose() * Y);
-      const double r0 = R[static_cast<std::size_t>(A.node)], r1 = R[static_cast<std::size_t>(B.node)];
-      const int pieces = std::max(1, static_cast<int>(std::ceil(c.d / spacing)));
-      int last = A.node;
-      for (int k = 1; k < pieces; ++k) {
-        const double t = static_cast<double>(k) / pieces;
-        const Vec3 q = (coef.row(0) + t * coef.row(1) + t * t * coef.row(2) + t * t * t * coef.row(3)).transpose();
-        X.push_back(q);
-        R.push_back((1 - t) * r0 + t * r1);
-        adj.emplace_back();
-        alive.push_back(1);
-        const int id_new = static_cast<int>(X.size()) - 1;
-        const double len = (q - X[static_cast<std::size_t>(last)]).norm();
-        adj[static_cast<std::size_t>(last)].emplace_back(id_new, len);
-        adj[static_cast<std::size_t>(id_new)].emplace_back(last, len);
-        last = id_new;
-      }
-      const double len = (X[static_cast<std::size_t>(B.node)] - X[static_cast<std::size_t>(last)]).norm();
-      adj[static_cast<std::size_t>(last)].emplace_back(B.node, len);
-      adj[static_cast<std::size_t>(B.node)].emplace_back(last, len);
-      ++gaps;
-    }
-  }
-  // Remaining components: tiny ones dropped, the others joined by straight bridges.
-  // Components with a tiny extent are noise.
-  {
-    UnionFind cu(static_cast<int>(X.size()));
-    for (int u = 0; u < static_cast<int>(X.size()); ++u)
-      for (auto [v, w] : adj[static_cast<std::size_t>(u)]) cu.unite(u, v);
-    std::map<int, std::vector<int>> comp;
-    for (int u = 0; u < static_cast<int>(X.size()); ++u)
-      if (alive[static_cast<std::size_t>(u)]) comp[cu.find(u)].push_back(u);
-    for (const auto& [root, members] : comp) {
-      double ext = 0.0, rm = 0.0;
-      for (int u : members) {
-        ext = std::max(ext, (X[static_cast<std::size_t>(u)] - X[static_cast<std::size_t>(members[0])]).norm());
-        rm = std::max(rm, R[static_cast<std::size_t>(u)]);
-      }
-      if (members.size() < 3 || ext < 2.0 * rm)
-        for (int u : members) alive[static_cast<std::size_t>(u)] = 0;
-    }
-  }
-  // Bridges between components (nearest node pairs first, Kruskal on components).
-  int bridges = 0;
-  {
-    UnionFind cu(static_cast<int>(X.size()));
-    for (int u = 0; u < static_cast<int>(X.size()); ++u)
-      for (auto [v, w] : adj[static_cast<std::size_t>(u)]) cu.unite(u, v);
-    double rmax = *std::max_element(R.begin(), R.end());
-    const double reach = o.bridge_length * rmax;
-    Eigen::MatrixX3d XN(static_cast<Eigen::Index>(X.size()), 3);
-    for (int n = 0; n < static_cast<int>(X.size()); ++n) XN.row(n) = X[static_cast<std::size_t>(n)].transpose();
-    const PointGrid grid(XN, std::max(reach, pixel));
-    std::vector<E> cand;
-    for (int u = 0; u < static_cast<int>(X.size()); ++u)
-      grid.near(X[static_cast<std::size_t>(u)], reach, [&](int v) {
-        if (v <= u || !alive[static_cast<std::size_t>(u)] || !alive[static_cast<std::size_t>(v)] || cu.find(u) == cu.find(v)) return;
-        const double d = (X[static_cast<std::size_t>(u)] - X[static_cast<std::size_t>(v)]).norm();
-        const double lim = o.bridge_length * std::max(R[static_cast<std::size_t>(u)], R[static_cast<std::size_t>(v)]);
-        if (d <= lim) cand.push_back({d, u, v});
-      });
-    std::sort(cand.begin(), cand.end(), [](const E& x, const E& y) { return x.len < y.len; });
-    for (const E& e : cand)
-      if (cu.unite(e.a, e.b)) {
-        adj[static_cast<std::size_t>(e.a)].emplace_back(e.b, e.len);
-        adj[static_cast<std::size_t>(e.b)].emplace_back(e.a, e.len);
-        ++bridges;
-      }
-  }
-  const int N_all = static_cast<int>(X.size());
+  int pruned = prune_short_branches(w, o.prune_length);
+  const CurveJoiner joiner{w, o, shape, spacing};
+  const int gaps = joiner.close_gaps(budget);
+  const int joins = joiner.join_leaves(budget);
+  drop_tiny_components(w);
+  const int bridges = joiner.bridge_components(pixel);
+  const int recovered = joiner.recover_loops(budget);
+  pruned += prune_short_branches(w, o.prune_length);
+  const int N_all = w.size();
+  const std::vector<Vec3>& X_all = w.X;
+  const std::vector<double>& R_all = w.R;
 
   // Output graph, then Taubin smoothing of degree-2 nodes.
   std::vector<int> id(static_cast<std::size_t>(N_all), -1);
   int n_out = 0;
   for (int u = 0; u < N_all; ++u)
-    if (alive[static_cast<std::size_t>(u)]) id[static_cast<std::size_t>(u)] = n_out++;
+    if (w.alive[static_cast<std::size_t>(u)]) id[static_cast<std::size_t>(u)] = n_out++;
   g.nodes.resize(n_out, 3);
   g.radius.resize(n_out);
   for (int u = 0; u < N_all; ++u)
     if (id[static_cast<std::size_t>(u)] >= 0) {
-      g.nodes.row(id[static_cast<std::size_t>(u)]) = X[static_cast<std::size_t>(u)].transpose();
-      g.radius(id[static_cast<std::size_t>(u)]) = R[static_cast<std::size_t>(u)];
-      for (auto [v, w] : adj[static_cast<std::size_t>(u)])
+      g.nodes.row(id[static_cast<std::size_t>(u)]) = X_all[static_cast<std::size_t>(u)].transpose();
+      g.radius(id[static_cast<std::size_t>(u)]) = R_all[static_cast<std::size_t>(u)];
+      for (auto [v, len] : w.adj[static_cast<std::size_t>(u)])
         if (v > u && id[static_cast<std::size_t>(v)] >= 0) g.edges.push_back({id[static_cast<std::size_t>(u)], id[static_cast<std::size_t>(v)]});
     }
   g = canonical(g);
@@ -662,10 +886,11 @@ SkeletonGraph curves_from_cloud(const Eigen::MatrixX3d& points, const Eigen::Vec
     }
   }
   if (stats) {
-    stats->loops_closed = loops;
+    stats->loops_closed = loops + recovered;
     stats->pruned_branches = pruned;
     stats->bridges = bridges;
     stats->gaps_closed = gaps;
+    stats->leaves_joined = joins;
   }
   return g;
 }
@@ -754,7 +979,14 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
     result.cloud_radius(static_cast<Eigen::Index>(i)) = cloud[i].radius;
   }
   result.stats.cloud_points = static_cast<int>(cloud.size());
-  result.graph = curves_from_cloud(result.cloud, result.cloud_radius, pixel_ref, o, &result.stats);
+  // The shape's solid and genus keep the curves added across the cloud's holes inside and
+  // the loops at the shape's count (a closed manifold's genus; otherwise unknown).
+  const detail::SolidProbe solid(shape, axes, o.resolution);
+  ShapeConstraints constraints;
+  constraints.inside_fraction = [&solid](const Vec3& a, const Vec3& b) { return solid.inside_fraction(a, b); };
+  const geometry::TopologyReport topo = geometry::compute_topology_report(shape);
+  if (topo.closed && topo.edge_manifold && topo.vertex_manifold) constraints.max_loops = topo.genus;
+  result.graph = curves_from_cloud(result.cloud, result.cloud_radius, pixel_ref, o, &result.stats, constraints);
   result.times.emplace_back("curves", tc.seconds());
   return result;
 }
@@ -806,3 +1038,4 @@ TriMesh maximal_balls(const SkeletonGraph& graph, int levels) {
 }
 
 }  // namespace polyskel::skeleton
+

@@ -54,6 +54,7 @@
 ///   With `phi_merge_px` = 0 this is the thesis' count.
 /// - Point clouds are not supported (§5.2.7: Phi needs a surface).
 
+#include <functional>
 #include <vector>
 
 #include "polyskel/core/progress.h"
@@ -98,6 +99,7 @@ struct AccurateSkeletonOptions {
   double prune_length = 2.0;      ///< x thickness: shorter leaf branches are pruned
   double bridge_length = 3.0;     ///< x thickness: components this close are joined
   double gap_length = 8.0;        ///< x thickness: facing leaves this close are joined by a curve
+  double join_inside_fraction = 0.95;  ///< added curves: at least this fraction inside the shape
   int smoothing_iterations = 10;  ///< Taubin lambda/mu pairs on the final polylines
   void validate() const;          ///< @throws InvalidInputError
 };
@@ -116,6 +118,7 @@ struct AccurateSkeletonStats {
   int pruned_branches = 0;
   int bridges = 0;
   int gaps_closed = 0;                ///< leaf pairs joined across an occlusion gap
+  int leaves_joined = 0;              ///< leaves joined to the branch they point at
 };
 
 struct AccurateSkeletonResult {
@@ -136,10 +139,21 @@ Vec3 intersect_rays(const std::vector<Vec3>& origins, const std::vector<Vec3>& d
 std::vector<render::OrthoCamera> rotation_sequence(const Vec3& axis, const Vec3& center, double pixel_size,
                                                    int resolution, double step_deg, int n_views);
 
+/// What the curve stage may know of the shape (both optional).
+struct ShapeConstraints {
+  /// Fraction of segment a-b inside the shape. Given, every curve the stage adds (gaps,
+  /// joins, bridges, loops) must be at least `join_inside_fraction` inside, and leaves may be
+  /// joined to the branch they point at; empty, only the cloud's own geometry decides.
+  std::function<double(const Vec3&, const Vec3&)> inside_fraction;
+  int max_loops = -1;  ///< loops of the shape (genus of a closed manifold); -1: unknown, no limit
+};
+
 /// Curves from a point cloud with thickness (§5.2.5 and the deviations above). `pixel` is
-/// the world size of one pixel. Fills `stats` loops_closed, pruned_branches, bridges.
+/// the world size of one pixel. Fills `stats` loops_closed, pruned_branches, bridges,
+/// gaps_closed, leaves_joined.
 SkeletonGraph curves_from_cloud(const Eigen::MatrixX3d& points, const Eigen::VectorXd& radius, double pixel,
-                                const AccurateSkeletonOptions& options, AccurateSkeletonStats* stats = nullptr);
+                                const AccurateSkeletonOptions& options, AccurateSkeletonStats* stats = nullptr,
+                                const ShapeConstraints& shape = {});
 
 /// Runs the method on a triangle mesh.
 /// @throws InvalidInputError for invalid options, an empty mesh or a mesh without faces.
