@@ -48,6 +48,7 @@ nlohmann::json to_json(const SkeletonCommandOptions& o, const skeleton::Skeleton
                     {"row_samples", a.row_samples},
                     {"bundles", a.bundles},
                     {"cloud_points", a.cloud_points},
+                    {"outside_points", a.outside_points},
                     {"loops_closed", a.loops_closed},
                     {"pruned_branches", a.pruned_branches},
                     {"bridges", a.bridges},

@@ -972,6 +972,13 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
   result.times.emplace_back("matching+back-projection", t_match);
 
   Timer tc;
+  // The shape's solid: back-projected points outside it are mismatches (a bundle that took
+  // one leg in some views and the other leg in others meets between the legs); the curves
+  // added across the cloud's holes must stay inside it.
+  const detail::SolidProbe solid(shape, axes, o.resolution);
+  const auto outside = std::remove_if(cloud.begin(), cloud.end(), [&](const CloudPoint& p) { return !solid.inside(p.x); });
+  result.stats.outside_points = static_cast<int>(cloud.end() - outside);
+  cloud.erase(outside, cloud.end());
   result.cloud.resize(static_cast<Eigen::Index>(cloud.size()), 3);
   result.cloud_radius.resize(static_cast<Eigen::Index>(cloud.size()));
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -979,9 +986,7 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
     result.cloud_radius(static_cast<Eigen::Index>(i)) = cloud[i].radius;
   }
   result.stats.cloud_points = static_cast<int>(cloud.size());
-  // The shape's solid and genus keep the curves added across the cloud's holes inside and
-  // the loops at the shape's count (a closed manifold's genus; otherwise unknown).
-  const detail::SolidProbe solid(shape, axes, o.resolution);
+  // Loops at the shape's count (a closed manifold's genus; otherwise unknown).
   ShapeConstraints constraints;
   constraints.inside_fraction = [&solid](const Vec3& a, const Vec3& b) { return solid.inside_fraction(a, b); };
   const geometry::TopologyReport topo = geometry::compute_topology_report(shape);

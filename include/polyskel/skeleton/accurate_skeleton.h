@@ -114,6 +114,7 @@ struct AccurateSkeletonStats {
   long long row_samples = 0;
   int bundles = 0;                    ///< after matching (>= min_observations)
   int cloud_points = 0;               ///< back-projected points kept
+  int outside_points = 0;             ///< back-projected points dropped: outside the shape
   int loops_closed = 0;
   int pruned_branches = 0;
   int bridges = 0;
