@@ -4,6 +4,7 @@
 #include <maxflow.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "polyskel/core/error.h"
@@ -45,14 +46,30 @@ class ExpansionSolver {
       if (active.empty() || active[static_cast<size_t>(p)]) free_nodes_.push_back(p);
   }
 
+  /// Counts, for every free node, the labels of its pair neighbours in `labels` (the
+  /// opposite-label test of every move then costs one lookup instead of a pass over pairs).
+  void count_neighbour_labels(const Eigen::VectorXi& labels) {
+    neighbour_labels_.assign(free_nodes_.size(), {});
+    free_index_.assign(node_of_.size(), -1);
+    for (size_t i = 0; i < free_nodes_.size(); ++i) free_index_[static_cast<size_t>(free_nodes_[i])] = static_cast<int>(i);
+    for (size_t i = 0; i < free_nodes_.size(); ++i) {
+      const int p = free_nodes_[i];
+      for (int k = incidence_.offsets[static_cast<size_t>(p)]; k < incidence_.offsets[static_cast<size_t>(p) + 1]; ++k) {
+        const auto& pq = (*energy_.pairs)[static_cast<size_t>(incidence_.pair_index[static_cast<size_t>(k)])];
+        ++neighbour_labels_[i][static_cast<size_t>(labels(pq[0] == p ? pq[1] : pq[0]))];
+      }
+    }
+  }
+
   /// One expansion move towards `alpha`; returns the (negative) energy change, or 0.
   double expand(int alpha, Eigen::VectorXi& labels) {
     movable_.clear();
     const int anti_alpha = opposite_label(alpha);
-    for (int p : free_nodes_) {
+    for (size_t i = 0; i < free_nodes_.size(); ++i) {
+      const int p = free_nodes_[i];
       if (labels(p) == alpha || labels(p) == anti_alpha) continue;
       if (energy_.unary(p, alpha) >= LabelingEnergy::kHardCost) continue;
-      if (touches_label(p, anti_alpha, labels)) continue;
+      if (neighbour_labels_[i][static_cast<size_t>(anti_alpha)] > 0) continue;  // would touch -alpha
       movable_.push_back(p);
     }
     if (movable_.empty()) return 0.0;
@@ -93,7 +110,7 @@ class ExpansionSolver {
     if (changed_.empty()) return 0.0;
     const double change = energy_change(changed_, alpha, labels);
     if (!(change < 0.0)) return 0.0;
-    for (int p : changed_) labels(p) = alpha;
+    for (int p : changed_) relabel(p, alpha, labels);
     return change;
   }
 
@@ -120,13 +137,17 @@ class ExpansionSolver {
   }
 
  private:
-  /// Does p share a pair with a node labelled `label`?
-  bool touches_label(int p, int label, const Eigen::VectorXi& labels) const {
+  /// labels(p) = label, keeping the neighbour label counts of p's free neighbours.
+  void relabel(int p, int label, Eigen::VectorXi& labels) {
+    const auto before = static_cast<size_t>(labels(p));
     for (int k = incidence_.offsets[static_cast<size_t>(p)]; k < incidence_.offsets[static_cast<size_t>(p) + 1]; ++k) {
       const auto& pq = (*energy_.pairs)[static_cast<size_t>(incidence_.pair_index[static_cast<size_t>(k)])];
-      if (labels(pq[0] == p ? pq[1] : pq[0]) == label) return true;
+      const int q = free_index_[static_cast<size_t>(pq[0] == p ? pq[1] : pq[0])];
+      if (q < 0) continue;
+      --neighbour_labels_[static_cast<size_t>(q)][before];
+      ++neighbour_labels_[static_cast<size_t>(q)][static_cast<size_t>(label)];
     }
-    return false;
+    labels(p) = label;
   }
 
   /// Pair of two movable nodes. Neither is labelled alpha's opposite nor touches such a
@@ -159,6 +180,8 @@ class ExpansionSolver {
   PairIncidence incidence_;
   std::vector<int> node_of_;
   std::vector<int> free_nodes_;
+  std::vector<int> free_index_;  ///< node -> index in free_nodes_, -1 when fixed
+  std::vector<std::array<int, kNumLabels>> neighbour_labels_;  ///< per free node, pair neighbours per label
   std::vector<int> movable_;
   std::vector<int> changed_;
 };
@@ -190,6 +213,7 @@ AlphaExpansionStats minimize_by_alpha_expansion(const LabelingEnergy& energy,
                  "pair weights size mismatch");
   AlphaExpansionStats stats;
   ExpansionSolver solver(energy, active);
+  solver.count_neighbour_labels(labels);
   for (int sweep = 0; sweep < options.max_sweeps; ++sweep) {
     ++stats.sweeps;
     double gain = 0.0;
