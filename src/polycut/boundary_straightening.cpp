@@ -2,6 +2,8 @@
 #include "polyskel/polycut/boundary_straightening.h"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <optional>
 #include <queue>
 #include <utility>
@@ -175,8 +177,10 @@ class Straightener {
   /// their neighbours, one at a time (smallest first), each kept only if the labelling stays
   /// valid with no more turning points and fewer charts, fewer of them small. Returns how
   /// many charts fewer the labelling has.
-  int remove_small_charts(Labeling& labels, size_t max_faces, double max_area) {
+  int remove_small_charts(Labeling& labels, size_t max_faces, double max_area, double max_feature_angle_rad) {
     const Eigen::VectorXd areas = geometry::face_areas(mesh_);
+    normals_ = geometry::face_normals(mesh_);
+    max_feature_angle_ = max_feature_angle_rad;
     LabelingState state(mesh_, adjacency_, labels, turning_points_);
     const int charts_before = state.analysis.n_charts();
     std::vector<char> tried(static_cast<size_t>(mesh_.n_faces()), 0);
@@ -237,15 +241,20 @@ class Straightener {
  private:
   /// The smallest chart (fewest faces, then lowest index) under both limits whose faces were
   /// not tried yet; -1 when none.
-  static int smallest_untried_chart(const ChartAnalysis& analysis, const Eigen::VectorXd& areas, size_t max_faces,
-                                    double max_area, const std::vector<char>& tried) {
+  int smallest_untried_chart(const ChartAnalysis& analysis, const Eigen::VectorXd& areas, size_t max_faces,
+                             double max_area, const std::vector<char>& tried) const {
     int best = -1;
     for (int c = 0; c < analysis.n_charts(); ++c) {
       const auto& faces = analysis.chart_faces[static_cast<size_t>(c)];
       if (faces.size() >= max_faces || tried[static_cast<size_t>(faces.front())]) continue;
-      double area = 0.0;
-      for (int f : faces) area += areas(f);
+      double area = 0.0, aligned = 0.0;
+      const Vec3 direction = label_direction(analysis.chart_label[static_cast<size_t>(c)]);
+      for (int f : faces) {
+        area += areas(f);
+        aligned += areas(f) * std::acos(std::clamp(normals_.row(f).dot(direction.transpose()), -1.0, 1.0));
+      }
       if (area >= max_area) continue;
+      if (area > 0.0 && aligned / area < max_feature_angle_) continue;  // a real face of the shape
       if (best < 0 || faces.size() < analysis.chart_faces[static_cast<size_t>(best)].size()) best = c;
     }
     return best;
@@ -321,6 +330,8 @@ class Straightener {
   const BoundaryStraighteningOptions& options_;
   double mean_edge_length_;
   Eigen::MatrixX3d centroids_;
+  Eigen::MatrixX3d normals_;        // remove_small_charts only
+  double max_feature_angle_ = 0.0;  // remove_small_charts only
 };
 
 }  // namespace
@@ -344,7 +355,8 @@ int remove_small_charts(const TriMesh& mesh, const geometry::MeshAdjacency& adja
   const std::vector<std::uint8_t> no_constraint;  // the straightener keeps a reference
   Straightener straightener(mesh, adjacency, problem, no_constraint, turning_points, recut_options);
   const double max_area = options.max_area_fraction * geometry::face_areas(mesh).sum();
-  return straightener.remove_small_charts(labels, options.max_faces, max_area);
+  return straightener.remove_small_charts(labels, options.max_faces, max_area,
+                                          options.max_feature_angle_deg * std::numbers::pi / 180.0);
 }
 
 }  // namespace polyskel::polycut
