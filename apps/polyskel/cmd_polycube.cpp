@@ -62,6 +62,8 @@ nlohmann::json parameters_json(const PolycubeArguments& a) {
           {"turning_points_unary_sigma", o.hill_climbing.turning_points.unary_sigma},
           {"small_chart_max_faces", o.small_charts.max_faces},
           {"small_chart_max_area_fraction", o.small_charts.max_area_fraction},
+          {"small_chart_max_feature_angle_deg", o.small_charts.max_feature_angle_deg},
+          {"polish_radius_in_edges", o.polish_radius_in_edges},
           {"turning_points_binary_sigma", o.hill_climbing.turning_points.binary_sigma},
           {"turning_points_coarse_fraction", o.hill_climbing.turning_points.coarse_fraction},
           {"bias_delta", o.hill_climbing.bias_delta},
@@ -106,6 +108,7 @@ int run_polycube(PolycubeArguments& a) {
                              {"turning_points_straightened", result.hill_climbing.n_straightened},
                              {"stop_reason", result.hill_climbing.stop_reason}};
   report["small_charts_removed"] = result.n_small_charts_removed;
+  report["boundaries_polished"] = result.n_boundaries_polished;
   report["validity_repair"] = {{"rounds", result.repair.rounds},
                                {"corners_split", result.repair.corners_split},
                                {"charts_merged", result.repair.charts_merged}};

@@ -212,9 +212,10 @@ class Straightener {
           });
           if (candidate == labels) continue;
           LabelingState next(mesh_, adjacency_, candidate, turning_points_);
-          if (next.analysis.valid() && next.turning_points > state.turning_points &&
+          if (next.analysis.valid() && state.turning_points == 0 && next.turning_points > 0 &&
               next.analysis.n_charts() < state.analysis.n_charts()) {
-            // The neighbours closed over the chart with a bend: straighten it out.
+            // The neighbours closed over the chart with a bend: straighten it out (only on a
+            // monotone labelling, where the new turning points are the only ones).
             run(candidate);
             next = LabelingState(mesh_, adjacency_, candidate, turning_points_);
           }
@@ -236,6 +237,39 @@ class Straightener {
       }
     }
     return charts_before - state.analysis.n_charts();
+  }
+
+  /// Re-cuts each boundary's two charts near it with the plain energy of Eq. 2.1 (the
+  /// straightening's raised compactness and the search's biases undone), keeping each
+  /// re-cut that leaves the chart structure, the validity and the turning points as they
+  /// were: the boundaries move back towards the fidelity optimum where they can. Returns the
+  /// boundaries moved.
+  int polish_boundaries(Labeling& labels, double radius_in_edges) {
+    LabelingState state(mesh_, adjacency_, labels, turning_points_);
+    int moved = 0;
+    for (size_t b = 0; b < state.analysis.boundaries.size(); ++b) {
+      const ChartBoundary boundary = state.analysis.boundaries[b];
+      if (boundary.axis < 0) continue;
+      const int label_a = state.analysis.chart_label[static_cast<size_t>(boundary.chart_a)];
+      const int label_b = state.analysis.chart_label[static_cast<size_t>(boundary.chart_b)];
+      const auto region = region_near(boundary.vertices, radius_in_edges * mean_edge_length_, [&](int f) {
+        const int chart = state.analysis.chart_of_face(f);
+        return chart == boundary.chart_a || chart == boundary.chart_b;
+      });
+      Labeling candidate = labels;
+      recut(candidate, region, static_cast<std::uint8_t>((1u << label_a) | (1u << label_b)), 1.0,
+            [](int) { return std::uint8_t{0}; });
+      if (candidate == labels) continue;
+      LabelingState next(mesh_, adjacency_, candidate, turning_points_);
+      if (next.analysis.valid() != state.analysis.valid() || next.analysis.n_charts() != state.analysis.n_charts() ||
+          next.analysis.boundaries.size() != state.analysis.boundaries.size() ||
+          next.turning_points > state.turning_points)
+        continue;
+      labels = std::move(candidate);
+      state = std::move(next);
+      ++moved;
+    }
+    return moved;
   }
 
  private:
@@ -357,6 +391,14 @@ int remove_small_charts(const TriMesh& mesh, const geometry::MeshAdjacency& adja
   const double max_area = options.max_area_fraction * geometry::face_areas(mesh).sum();
   return straightener.remove_small_charts(labels, options.max_faces, max_area,
                                           options.max_feature_angle_deg * std::numbers::pi / 180.0);
+}
+
+int polish_boundaries(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency, const PolycubeEnergy& problem,
+                      Labeling& labels, double radius_in_edges, const TurningPointOptions& turning_points) {
+  const BoundaryStraighteningOptions recut_options;
+  const std::vector<std::uint8_t> no_constraint;  // the straightener keeps a reference
+  Straightener straightener(mesh, adjacency, problem, no_constraint, turning_points, recut_options);
+  return straightener.polish_boundaries(labels, radius_in_edges);
 }
 
 }  // namespace polyskel::polycut

@@ -85,6 +85,11 @@ void label_surface(const TriMesh& surface, const Labeling* start, const Polycube
       remove_small_charts(surface, adjacency, problem, result.labels, options.small_charts,
                           options.hill_climbing.turning_points);
   result.stage_seconds.emplace_back("small_charts", timer.seconds());
+  timer.reset();
+  if (options.polish_radius_in_edges > 0.0)
+    result.n_boundaries_polished = polish_boundaries(surface, adjacency, problem, result.labels,
+                                                     options.polish_radius_in_edges, options.hill_climbing.turning_points);
+  result.stage_seconds.emplace_back("polish", timer.seconds());
   result.final = summarize_labeling(surface, result.labels, options.hill_climbing.turning_points);
   result.converged = result.final.valid && result.final.n_turning_points == 0;
 }

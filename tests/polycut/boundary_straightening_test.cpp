@@ -110,3 +110,23 @@ TEST(SmallCharts, nothing_is_small_on_a_coarse_cad_like_cube) {
   EXPECT_EQ(remove_small_charts(mesh, adjacency, problem, labels), 0);
   EXPECT_EQ(labels, start);
 }
+
+TEST(BoundaryPolish, keeps_the_structure_and_never_raises_the_plain_energy) {
+  // The hook straightened with raised compactness, then polished with the plain energy:
+  // same charts, boundaries, validity and turning points; energy not higher.
+  const int n = 8;
+  const auto cube = test::cube_with_cells(n);
+  Labeling labels = test::hooked_cube_labeling(cube, n);
+  const auto adjacency = geometry::build_adjacency(cube.mesh);
+  const PolycubeEnergy problem(cube.mesh, adjacency, {});
+  straighten_turning_points(cube.mesh, adjacency, problem, labels, {});
+  const auto before = summarize_labeling(cube.mesh, labels);
+  const double energy_before = problem.evaluate(labels);
+  polish_boundaries(cube.mesh, adjacency, problem, labels);
+  const auto after = summarize_labeling(cube.mesh, labels);
+  EXPECT_EQ(after.valid, before.valid);
+  EXPECT_EQ(after.n_charts, before.n_charts);
+  EXPECT_EQ(after.n_boundaries, before.n_boundaries);
+  EXPECT_LE(after.n_turning_points, before.n_turning_points);
+  EXPECT_LE(problem.evaluate(labels), energy_before + 1e-9);
+}

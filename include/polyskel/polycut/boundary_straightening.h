@@ -85,4 +85,11 @@ int remove_small_charts(const TriMesh& mesh, const geometry::MeshAdjacency& adja
                         Labeling& labels, const SmallChartOptions& options = {},
                         const TurningPointOptions& turning_points = {});
 
+/// Beyond the thesis: moves every boundary back towards the optimum of the plain energy of
+/// Eq. 2.1 (a two-label re-cut of its charts within `radius_in_edges` mean edge lengths),
+/// keeping a move only if the chart structure, the validity and the turning points stay.
+/// Returns the boundaries moved. Deterministic.
+int polish_boundaries(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency, const PolycubeEnergy& problem,
+                      Labeling& labels, double radius_in_edges = 4.0, const TurningPointOptions& turning_points = {});
+
 }  // namespace polyskel::polycut

@@ -25,6 +25,9 @@ struct PolycubeLabelingOptions {
   ValidityRepairOptions repair;
   HillClimbingOptions hill_climbing;
   SmallChartOptions small_charts;   ///< beyond the thesis: charts of a few triangles dissolved at the end
+  /// Beyond the thesis: boundaries re-cut with the plain energy within this many mean edge
+  /// lengths at the end (polish_boundaries); 0: off.
+  double polish_radius_in_edges = 4.0;
   bool refine_when_needed = true;   ///< 1-to-4 refinement when no valid labelling is found
   int max_refinements = 3;
   /// Only meshes this coarse are refined: a fine mesh that fails needs a better search, not
@@ -63,6 +66,7 @@ struct PolycubeLabelingResult {
   LabelingSummary final;
   HillClimbingResult hill_climbing;
   int n_small_charts_removed = 0;  ///< charts dissolved after the search (SmallChartOptions)
+  int n_boundaries_polished = 0;   ///< boundaries moved by polish_boundaries
   ValidityRepairStats repair;
   StageTimes stage_seconds;
 };
