@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -291,8 +292,45 @@ std::vector<std::vector<float>> render_depth_layers(const TriMesh& mesh, const O
   return fragments;
 }
 
+namespace {
+
+// Coverage alone needs no depth, no face order and no bands: every covered pixel is set to 1,
+// an order-independent write, so triangles are scanned straight into the mask in parallel
+// chunks. Same snapping, bounding box and top-left rule as scan_triangle (same pixels).
+void scan_coverage(const ProjectedVertex& a, const ProjectedVertex& b0, const ProjectedVertex& c0, int width,
+                   int height, std::uint8_t* mask) {
+  SetupTriangle t;
+  if (!setup_triangle(a, b0, c0, width, height, t)) return;
+  const bool own_bc = owns_boundary(t.b, t.c), own_ca = owns_boundary(t.c, t.a), own_ab = owns_boundary(t.a, t.b);
+  // An edge that owns its boundary accepts w >= 0, otherwise w > 0, i.e. w - bias >= 0.
+  const std::int64_t bias_bc = own_bc ? 0 : 1, bias_ca = own_ca ? 0 : 1, bias_ab = own_ab ? 0 : 1;
+  const std::int64_t bc_dy = (t.c.y - t.b.y) * kOne, ca_dy = (t.a.y - t.c.y) * kOne, ab_dy = (t.b.y - t.a.y) * kOne;
+  const std::int64_t px0 = t.x0 * kOne + kHalf;
+  for (int y = t.y0; y <= t.y1; ++y) {
+    const std::int64_t py = y * kOne + kHalf;
+    std::int64_t w0 = edge(t.b, t.c, px0, py) - bias_bc;
+    std::int64_t w1 = edge(t.c, t.a, px0, py) - bias_ca;
+    std::int64_t w2 = edge(t.a, t.b, px0, py) - bias_ab;
+    std::uint8_t* row = mask + static_cast<std::size_t>(y) * static_cast<std::size_t>(width);
+    for (int x = t.x0; x <= t.x1; ++x, w0 -= bc_dy, w1 -= ca_dy, w2 -= ab_dy)
+      if ((w0 | w1 | w2) >= 0) std::atomic_ref<std::uint8_t>(row[x]).store(1, std::memory_order_relaxed);
+  }
+}
+
+}  // namespace
+
 MaskImage render_silhouette(const TriMesh& mesh, const OrthoCamera& camera) {
-  return rasterize(mesh, camera, RasterOptions{}).coverage;
+  check_inputs(mesh, camera);
+  MaskImage mask(camera.width, camera.height, 0);
+  if (mesh.n_faces() == 0) return mask;
+  const std::vector<ProjectedVertex> pv = project_vertices(mesh, camera);
+  const auto& F = mesh.F;
+  tbb::parallel_for(tbb::blocked_range<int>(0, mesh.n_faces(), 8192), [&](const auto& range) {
+    for (int f = range.begin(); f < range.end(); ++f)
+      scan_coverage(pv[static_cast<std::size_t>(F(f, 0))], pv[static_cast<std::size_t>(F(f, 1))],
+                    pv[static_cast<std::size_t>(F(f, 2))], camera.width, camera.height, mask.pixels.data());
+  });
+  return mask;
 }
 
 LayerImage render_layer_count(const TriMesh& mesh, const OrthoCamera& camera) {
