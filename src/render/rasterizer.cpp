@@ -297,8 +297,10 @@ namespace {
 // Coverage alone needs no depth, no face order and no bands: every covered pixel is set to 1,
 // an order-independent write, so triangles are scanned straight into the mask in parallel
 // chunks. Same snapping, bounding box and top-left rule as scan_triangle (same pixels).
-void scan_coverage(const ProjectedVertex& a, const ProjectedVertex& b0, const ProjectedVertex& c0, int width,
-                   int height, std::uint8_t* mask) {
+// `positive_only`: skip the triangles of negative or zero projected area.
+void scan_coverage(const ProjectedVertex& a, const ProjectedVertex& b0, const ProjectedVertex& c0,
+                   bool positive_only, int width, int height, std::uint8_t* mask) {
+  if (positive_only && edge(a, b0, c0.x, c0.y) <= 0) return;
   SetupTriangle t;
   if (!setup_triangle(a, b0, c0, width, height, t)) return;
   const bool own_bc = owns_boundary(t.b, t.c), own_ca = owns_boundary(t.c, t.a), own_ab = owns_boundary(t.a, t.b);
@@ -319,7 +321,7 @@ void scan_coverage(const ProjectedVertex& a, const ProjectedVertex& b0, const Pr
 
 }  // namespace
 
-MaskImage render_silhouette(const TriMesh& mesh, const OrthoCamera& camera) {
+MaskImage render_silhouette(const TriMesh& mesh, const OrthoCamera& camera, bool closed_oriented) {
   check_inputs(mesh, camera);
   MaskImage mask(camera.width, camera.height, 0);
   if (mesh.n_faces() == 0) return mask;
@@ -328,7 +330,8 @@ MaskImage render_silhouette(const TriMesh& mesh, const OrthoCamera& camera) {
   tbb::parallel_for(tbb::blocked_range<int>(0, mesh.n_faces(), 8192), [&](const auto& range) {
     for (int f = range.begin(); f < range.end(); ++f)
       scan_coverage(pv[static_cast<std::size_t>(F(f, 0))], pv[static_cast<std::size_t>(F(f, 1))],
-                    pv[static_cast<std::size_t>(F(f, 2))], camera.width, camera.height, mask.pixels.data());
+                    pv[static_cast<std::size_t>(F(f, 2))], closed_oriented, camera.width, camera.height,
+                    mask.pixels.data());
   });
   return mask;
 }

@@ -145,6 +145,7 @@ class PartSkeletonizer {
       // A closed manifold part tells its number of tunnels exactly; otherwise the hull's is used.
       const geometry::TopologyReport topo = geometry::compute_topology_report(part);
       if (topo.closed && topo.edge_manifold && topo.vertex_manifold) genus_ = topo.genus;
+      closed_oriented_ = topo.closed && topo.edge_manifold && topo.oriented;
     }
     if (points_) {
       spacing_ = o.point_silhouette.spacing ? *o.point_silhouette.spacing : render::estimate_point_spacing(local_.V);
@@ -224,7 +225,7 @@ class PartSkeletonizer {
     MaskImage mask;
     double gap_px = 0.0;  // the scale below which a hole is sampling, not shape
     if (!points_) {
-      mask = render::close_mask(render::render_silhouette(local_, camera), o_.mesh_closing_px);
+      mask = render::close_mask(render::render_silhouette(local_, camera, closed_oriented_), o_.mesh_closing_px);
     } else {
       // Each point splatted with a disc that follows its local spacing, then the closing of
       // §5.1.5 with the typical spacing.
@@ -462,6 +463,7 @@ class PartSkeletonizer {
   std::vector<double> local_spacing_;
   int image_size_ = 0;
   int genus_ = -1;
+  bool closed_oriented_ = false;  // silhouettes from the triangles of one orientation suffice
 };
 
 void check_shape(const TriMesh& shape) {

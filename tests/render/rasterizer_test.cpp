@@ -105,6 +105,22 @@ TEST(Rasterizer, closed_mesh_layers_are_even) {
   for (const auto v : phi.pixels) EXPECT_EQ(v % 2, 0);
 }
 
+TEST(Rasterizer, silhouette_of_one_orientation_is_exact_on_closed_meshes) {
+  // Coarse triangles, many pixel centres on shared edges and vertices (snapped to a 1/8 px lattice).
+  TriMesh torus = test::transformed(test::torus(1.0, 0.4, 24, 12),
+                                    Eigen::AngleAxisd(0.7, Vec3(1, 1, 0).normalized()).toRotationMatrix(),
+                                    Vec3(0.1, 0, 0));
+  const OrthoCamera cam = camera_z(3.2 / 160, 160);
+  for (int v = 0; v < torus.n_vertices(); ++v)
+    for (int c = 0; c < 2; ++c) torus.V(v, c) = std::round(torus.V(v, c) / cam.pixel_size * 8) * cam.pixel_size / 8;
+  const MaskImage all = render_silhouette(torus, cam);
+  EXPECT_EQ(render_silhouette(torus, cam, true).pixels, all.pixels);
+  EXPECT_EQ(all.pixels, rasterize(torus, cam).coverage.pixels);
+  TriMesh flipped = torus;
+  flipped.F.col(1).swap(flipped.F.col(2));
+  EXPECT_EQ(render_silhouette(flipped, cam, true).pixels, all.pixels);
+}
+
 TEST(Rasterizer, soup_and_open_mesh_render_like_the_mesh) {
   const TriMesh sphere = test::icosphere(3);
   TriMesh soup;

@@ -74,7 +74,13 @@ class BinnedTriangles {
 };
 
 /// Binary silhouette of the triangles (any triangle set: open, non-manifold, soups).
-MaskImage render_silhouette(const TriMesh& mesh, const OrthoCamera& camera);
+/// `closed_oriented`: the caller knows the mesh is closed, edge-manifold and consistently
+/// oriented. Then the triangles of positive projected area alone give the same silhouette at
+/// half the work: the top-left rule decides a pixel centre on an edge as if the centre were
+/// moved by a fixed infinitesimal offset, and a ray through a point in general position crosses
+/// a closed oriented surface as often inwards as outwards, so every covered pixel is covered by
+/// triangles of both orientations.
+MaskImage render_silhouette(const TriMesh& mesh, const OrthoCamera& camera, bool closed_oriented = false);
 
 /// Per-pixel layer count Phi of the triangles (exact for closed meshes, see above).
 LayerImage render_layer_count(const TriMesh& mesh, const OrthoCamera& camera);
