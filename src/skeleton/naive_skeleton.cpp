@@ -113,6 +113,49 @@ Scales model_scales(const TriMesh& shape, const NaiveSkeletonOptions& o) {
   return s;
 }
 
+/// The foreground's bounding box grown by one pixel, clipped to the image. Outside it every
+/// pixel is background and farther from any foreground pixel than the background ring inside
+/// it, so distances, nearest boundary points, medial pixels and holes computed on the window
+/// are those of the whole image: the 2D tools only pay for the window.
+struct Window {
+  int x = 0, y = 0, width = 0, height = 0;
+};
+
+Window foreground_window(const MaskImage& mask) {
+  int x0 = mask.width, y0 = mask.height, x1 = -1, y1 = -1;
+  for (int y = 0; y < mask.height; ++y) {
+    const std::uint8_t* row = &mask.pixels[mask.index(0, y)];
+    const std::uint8_t* end = row + mask.width;
+    const std::uint8_t* first = std::find_if(row, end, [](std::uint8_t v) { return v != 0; });
+    if (first == end) continue;
+    const auto last = std::find_if(std::make_reverse_iterator(end), std::make_reverse_iterator(first),
+                                   [](std::uint8_t v) { return v != 0; });
+    x0 = std::min(x0, static_cast<int>(first - row));
+    x1 = std::max(x1, static_cast<int>(last.base() - row) - 1);
+    y0 = std::min(y0, y);
+    y1 = y;
+  }
+  if (x1 < 0) return {};
+  Window w;
+  w.x = std::max(0, x0 - 1);
+  w.y = std::max(0, y0 - 1);
+  w.width = std::min(mask.width - 1, x1 + 1) - w.x + 1;
+  w.height = std::min(mask.height - 1, y1 + 1) - w.y + 1;
+  return w;
+}
+
+MaskImage crop(const MaskImage& mask, const Window& w) {
+  MaskImage out(w.width, w.height);
+  for (int y = 0; y < w.height; ++y)
+    std::copy_n(&mask.pixels[mask.index(w.x, w.y + y)], w.width, &out.pixels[out.index(0, y)]);
+  return out;
+}
+
+void paste(const MaskImage& part, const Window& w, MaskImage& mask) {
+  for (int y = 0; y < w.height; ++y)
+    std::copy_n(&part.pixels[part.index(0, y)], w.width, &mask.pixels[mask.index(w.x, w.y + y)]);
+}
+
 /// Medial pixels of one silhouette, by row: (column, thickness in pixels).
 struct MedialPixels {
   std::vector<int> row_start;  // height + 1
@@ -248,7 +291,11 @@ class PartSkeletonizer {
     // A hole narrower than a voxel cannot be a tunnel of the grid (the hull test tolerates half a
     // voxel diagonal), and gaps between samples are not holes of the shape.
     const double scale_px = std::max(scales_.voxel_size / camera.pixel_size, gap_px);
-    fill_small_holes(mask, static_cast<std::int64_t>(std::floor(M_PI * scale_px * scale_px)));
+    const Window w = foreground_window(mask);
+    if (w.width == 0) return mask;
+    MaskImage window = crop(mask, w);
+    if (fill_small_holes(window, static_cast<std::int64_t>(std::floor(M_PI * scale_px * scale_px))) > 0)
+      paste(window, w, mask);
     return mask;
   }
 
@@ -292,18 +339,22 @@ class PartSkeletonizer {
     return pair;
   }
 
-  MedialPixels medial_pixels(const MaskImage& sil) const {
+  MedialPixels medial_pixels(const MaskImage& silhouette) const {
+    MedialPixels m;
+    m.row_start.assign(static_cast<std::size_t>(silhouette.height) + 1, 0);
+    const Window w = foreground_window(silhouette);
+    if (w.width == 0) return m;
+    const MaskImage sil = crop(silhouette, w);
     const DistanceField field = distance_transform(sil);
     const MaskImage axis = medial_axis(sil, field, o_.medial_axis);
-    MedialPixels m;
-    m.row_start.assign(static_cast<std::size_t>(sil.height) + 1, 0);
-    for (int y = 0; y < sil.height; ++y) {
-      for (int x = 0; x < sil.width; ++x)
-        if (axis(x, y)) {
-          m.column.push_back(x);
-          // Distances are to background pixel centres: the boundary is half a pixel nearer.
-          m.thickness.push_back(std::max(0.5f, field.distance(x, y) - 0.5f));
-        }
+    for (int y = 0; y < silhouette.height; ++y) {
+      if (y >= w.y && y < w.y + w.height)
+        for (int x = 0; x < sil.width; ++x)
+          if (axis(x, y - w.y)) {
+            m.column.push_back(x + w.x);
+            // Distances are to background pixel centres: the boundary is half a pixel nearer.
+            m.thickness.push_back(std::max(0.5f, field.distance(x, y - w.y) - 0.5f));
+          }
       m.row_start[static_cast<std::size_t>(y) + 1] = static_cast<int>(m.column.size());
     }
     return m;
