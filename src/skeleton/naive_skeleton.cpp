@@ -4,8 +4,10 @@
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <map>
 
@@ -180,16 +182,21 @@ class PartSkeletonizer {
                    NaiveSkeletonStats& stats, StageTimes& times)
       : o_(o), scales_(scales), stats_(stats), times_(times) {
     Timer t;
-    frame_ = detail::pca_frame(part);
-    local_.V = (part.V.rowwise() - frame_.origin.transpose()) * frame_.axes;
-    local_.F = part.F;
     points_ = part.n_faces() == 0;
-    if (!points_) {
-      // A closed manifold part tells its number of tunnels exactly; otherwise the hull's is used.
-      const geometry::TopologyReport topo = geometry::compute_topology_report(part);
-      if (topo.closed && topo.edge_manifold && topo.vertex_manifold) genus_ = topo.genus;
-      closed_oriented_ = topo.closed && topo.edge_manifold && topo.oriented;
-    }
+    // The topology report (serial) runs while the part is moved to its PCA frame.
+    tbb::parallel_invoke(
+        [&] {
+          frame_ = detail::pca_frame(part);
+          local_.V = (part.V.rowwise() - frame_.origin.transpose()) * frame_.axes;
+          local_.F = part.F;
+        },
+        [&] {
+          if (points_) return;
+          // A closed manifold part tells its number of tunnels exactly; otherwise the hull's is used.
+          const geometry::TopologyReport topo = geometry::compute_topology_report(part);
+          if (topo.closed && topo.edge_manifold && topo.vertex_manifold) genus_ = topo.genus;
+          closed_oriented_ = topo.closed && topo.edge_manifold && topo.oriented;
+        });
     if (points_) {
       spacing_ = o.point_silhouette.spacing ? *o.point_silhouette.spacing : render::estimate_point_spacing(local_.V);
       // §5.1.5: the splats follow the density of the cloud, locally (scans are rarely uniform).
@@ -415,12 +422,12 @@ class PartSkeletonizer {
   void carve_visual_hull(const std::vector<StereoPair>& pairs, detail::VoxelGrid& g) const {
     const int tolerance = static_cast<int>(std::ceil(0.5 * std::sqrt(3.0) * g.h / scales_.pixel_size));
     std::vector<const OrthoCamera*> cams;
-    std::vector<MaskImage> masks;
     for (const auto& p : pairs)
-      for (int c = 0; c < 2; ++c) {
-        cams.push_back(&p.camera[c]);
-        masks.push_back(render::dilate_mask(p.silhouette[c], tolerance));
-      }
+      for (int c = 0; c < 2; ++c) cams.push_back(&p.camera[c]);
+    std::vector<MaskImage> masks(cams.size());
+    tbb::parallel_for(std::size_t{0}, masks.size(), [&](std::size_t k) {
+      masks[k] = render::dilate_mask(pairs[k / 2].silhouette[k % 2], tolerance);
+    });
     tbb::parallel_for(0, g.nz, [&](int z) {
       for (int y = 0; y < g.ny; ++y)
         for (int x = 0; x < g.nx; ++x) {
@@ -489,17 +496,20 @@ class PartSkeletonizer {
   // connected surface gives a 26-connected set of voxels.
   std::vector<std::uint8_t> surface_voxels(const detail::VoxelGrid& g) const {
     std::vector<std::uint8_t> surface(g.size(), 0);
-    for (int f = 0; f < local_.n_faces(); ++f) {
-      const Vec3 a = local_.vertex(local_.F(f, 0)), b = local_.vertex(local_.F(f, 1)), c = local_.vertex(local_.F(f, 2));
-      const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-      const int n = std::max(1, static_cast<int>(std::ceil(2.0 * longest / g.h)));
-      for (int i = 0; i <= n; ++i)
-        for (int j = 0; i + j <= n; ++j) {
-          const Vec3 p = a + (b - a) * (static_cast<double>(i) / n) + (c - a) * (static_cast<double>(j) / n);
-          const std::int64_t v = g.locate(p);
-          if (v >= 0) surface[static_cast<std::size_t>(v)] = 1;
-        }
-    }
+    // Every write sets a 1: the faces can be sampled in any order, in parallel.
+    tbb::parallel_for(tbb::blocked_range<int>(0, local_.n_faces(), 4096), [&](const auto& range) {
+      for (int f = range.begin(); f < range.end(); ++f) {
+        const Vec3 a = local_.vertex(local_.F(f, 0)), b = local_.vertex(local_.F(f, 1)), c = local_.vertex(local_.F(f, 2));
+        const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+        const int n = std::max(1, static_cast<int>(std::ceil(2.0 * longest / g.h)));
+        for (int i = 0; i <= n; ++i)
+          for (int j = 0; i + j <= n; ++j) {
+            const Vec3 p = a + (b - a) * (static_cast<double>(i) / n) + (c - a) * (static_cast<double>(j) / n);
+            const std::int64_t v = g.locate(p);
+            if (v >= 0) std::atomic_ref<std::uint8_t>(surface[static_cast<std::size_t>(v)]).store(1, std::memory_order_relaxed);
+          }
+      }
+    });
     return surface;
   }
 
