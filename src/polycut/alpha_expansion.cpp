@@ -30,17 +30,12 @@ namespace {
 
 using Graph = maxflow::Graph<double, double, double>;
 
-struct PairIncidence {
-  const std::vector<int>& offsets;
-  const std::vector<int>& pair_index;
-};
-
 class ExpansionSolver {
  public:
   ExpansionSolver(const LabelingEnergy& energy, std::span<const std::uint8_t> active)
       : energy_(energy),
         incidence_storage_(energy.incidence ? energy.incidence : build_pair_incidence(*energy.pairs, energy.n_nodes())),
-        incidence_{incidence_storage_->first, incidence_storage_->second},
+        incidence_(*incidence_storage_),
         node_of_(static_cast<size_t>(energy.n_nodes()), -1) {
     for (int p = 0; p < energy.n_nodes(); ++p)
       if (active.empty() || active[static_cast<size_t>(p)]) free_nodes_.push_back(p);
@@ -54,10 +49,8 @@ class ExpansionSolver {
     for (size_t i = 0; i < free_nodes_.size(); ++i) free_index_[static_cast<size_t>(free_nodes_[i])] = static_cast<int>(i);
     for (size_t i = 0; i < free_nodes_.size(); ++i) {
       const int p = free_nodes_[i];
-      for (int k = incidence_.offsets[static_cast<size_t>(p)]; k < incidence_.offsets[static_cast<size_t>(p) + 1]; ++k) {
-        const auto& pq = (*energy_.pairs)[static_cast<size_t>(incidence_.pair_index[static_cast<size_t>(k)])];
-        ++neighbour_labels_[i][static_cast<size_t>(labels(pq[0] == p ? pq[1] : pq[0]))];
-      }
+      for (int k = incidence_.offsets[static_cast<size_t>(p)]; k < incidence_.offsets[static_cast<size_t>(p) + 1]; ++k)
+        ++neighbour_labels_[i][static_cast<size_t>(labels(incidence_.neighbour[static_cast<size_t>(k)]))];
     }
   }
 
@@ -88,8 +81,7 @@ class ExpansionSolver {
       const int node_p = node_of_[static_cast<size_t>(p)];
       for (int k = incidence_.offsets[static_cast<size_t>(p)]; k < incidence_.offsets[static_cast<size_t>(p) + 1]; ++k) {
         const auto pair = static_cast<size_t>(incidence_.pair_index[static_cast<size_t>(k)]);
-        const int a = (*energy_.pairs)[pair][0], b = (*energy_.pairs)[pair][1];
-        const int q = a == p ? b : a;
+        const int q = incidence_.neighbour[static_cast<size_t>(k)];
         const int node_q = node_of_[static_cast<size_t>(q)];
         if (node_q >= 0 && q < p) continue;  // a pair of two movable nodes is added once
         if (node_q < 0) {
@@ -123,8 +115,7 @@ class ExpansionSolver {
       delta += energy_.unary(p, alpha) - energy_.unary(p, labels(p));
       for (int k = incidence_.offsets[static_cast<size_t>(p)]; k < incidence_.offsets[static_cast<size_t>(p) + 1]; ++k) {
         const auto pair = static_cast<size_t>(incidence_.pair_index[static_cast<size_t>(k)]);
-        const auto& pq = (*energy_.pairs)[pair];
-        const int q = pq[0] == p ? pq[1] : pq[0];
+        const int q = incidence_.neighbour[static_cast<size_t>(k)];
         const bool q_changed = node_of_[static_cast<size_t>(q)] == 0;
         if (q_changed && q < p) continue;
         const int lq_after = q_changed ? alpha : labels(q);
@@ -141,8 +132,7 @@ class ExpansionSolver {
   void relabel(int p, int label, Eigen::VectorXi& labels) {
     const auto before = static_cast<size_t>(labels(p));
     for (int k = incidence_.offsets[static_cast<size_t>(p)]; k < incidence_.offsets[static_cast<size_t>(p) + 1]; ++k) {
-      const auto& pq = (*energy_.pairs)[static_cast<size_t>(incidence_.pair_index[static_cast<size_t>(k)])];
-      const int q = free_index_[static_cast<size_t>(pq[0] == p ? pq[1] : pq[0])];
+      const int q = free_index_[static_cast<size_t>(incidence_.neighbour[static_cast<size_t>(k)])];
       if (q < 0) continue;
       --neighbour_labels_[static_cast<size_t>(q)][before];
       ++neighbour_labels_[static_cast<size_t>(q)][static_cast<size_t>(label)];
@@ -176,8 +166,8 @@ class ExpansionSolver {
   }
 
   const LabelingEnergy& energy_;
-  std::shared_ptr<const std::pair<std::vector<int>, std::vector<int>>> incidence_storage_;
-  PairIncidence incidence_;
+  std::shared_ptr<const PairIncidence> incidence_storage_;
+  const PairIncidence& incidence_;
   std::vector<int> node_of_;
   std::vector<int> free_nodes_;
   std::vector<int> free_index_;  ///< node -> index in free_nodes_, -1 when fixed
@@ -188,19 +178,21 @@ class ExpansionSolver {
 
 }  // namespace
 
-std::shared_ptr<const std::pair<std::vector<int>, std::vector<int>>> build_pair_incidence(
-    const LabelingEnergy::Pairs& pairs, int n_nodes) {
-  auto result = std::make_shared<std::pair<std::vector<int>, std::vector<int>>>();
-  auto& [offsets, index] = *result;
+std::shared_ptr<const PairIncidence> build_pair_incidence(const LabelingEnergy::Pairs& pairs, int n_nodes) {
+  auto result = std::make_shared<PairIncidence>();
+  auto& [offsets, index, neighbour] = *result;
   offsets.assign(static_cast<size_t>(n_nodes) + 1, 0);
   for (const auto& pq : pairs) ++offsets[static_cast<size_t>(pq[0]) + 1], ++offsets[static_cast<size_t>(pq[1]) + 1];
   for (int i = 0; i < n_nodes; ++i) offsets[static_cast<size_t>(i) + 1] += offsets[static_cast<size_t>(i)];
   index.resize(static_cast<size_t>(offsets.back()));
+  neighbour.resize(index.size());
   std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    index[static_cast<size_t>(cursor[static_cast<size_t>(pairs[i][0])]++)] = static_cast<int>(i);
-    index[static_cast<size_t>(cursor[static_cast<size_t>(pairs[i][1])]++)] = static_cast<int>(i);
-  }
+  for (size_t i = 0; i < pairs.size(); ++i)
+    for (int side = 0; side < 2; ++side) {
+      const auto slot = static_cast<size_t>(cursor[static_cast<size_t>(pairs[i][side])]++);
+      index[slot] = static_cast<int>(i);
+      neighbour[slot] = pairs[i][1 - side];
+    }
   return result;
 }
 

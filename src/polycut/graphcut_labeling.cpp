@@ -96,16 +96,15 @@ namespace {
 /// labels across an edge or a vertex, on thin features) take, in face order, the best label
 /// compatible with all their neighbours. Returns false when conflicts remain.
 bool make_feasible(const LabelingEnergy& energy, Labeling& labels) {
-  const auto& [offsets, index] = *energy.incidence;
-  const auto& pairs = *energy.pairs;
+  const auto& offsets = energy.incidence->offsets;
+  const auto& neighbours = energy.incidence->neighbour;
   for (int pass = 0; pass < 10; ++pass) {
     bool conflicts = false;
     for (int f = 0; f < energy.n_nodes(); ++f) {
       std::uint8_t blocked = 0;
       bool in_conflict = false;
       for (int k = offsets[static_cast<size_t>(f)]; k < offsets[static_cast<size_t>(f) + 1]; ++k) {
-        const auto& pq = pairs[static_cast<size_t>(index[static_cast<size_t>(k)])];
-        const int neighbour_label = labels(pq[0] == f ? pq[1] : pq[0]);
+        const int neighbour_label = labels(neighbours[static_cast<size_t>(k)]);
         blocked |= static_cast<std::uint8_t>(1u << opposite_label(neighbour_label));
         in_conflict |= are_opposite(labels(f), neighbour_label);
       }

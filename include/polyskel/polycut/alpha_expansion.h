@@ -23,6 +23,15 @@
 
 namespace polyskel::polycut {
 
+/// Pairs per node in CSR form: node p's pairs are pair_index[offsets[p] .. offsets[p+1]),
+/// and neighbour[k] is the other node of pair_index[k] (kept beside it so the hot loops of
+/// a move never chase the pair array).
+struct PairIncidence {
+  std::vector<int> offsets;     ///< #nodes + 1
+  std::vector<int> pair_index;  ///< indices into LabelingEnergy::pairs
+  std::vector<int> neighbour;   ///< the pair's other node
+};
+
 /// The energy E(L) = sum_p U(p, L_p) + sum_{pq} w_pq [L_p != L_q] + K [L_p, L_q opposite].
 struct LabelingEnergy {
   using Pairs = std::vector<std::array<int, 2>>;
@@ -31,8 +40,8 @@ struct LabelingEnergy {
   /// shared, since the many energies of one hill climbing differ only in their unaries.
   std::shared_ptr<const Pairs> pairs;
   std::shared_ptr<const std::vector<double>> pair_weights;
-  /// Pairs per node (CSR: offsets #nodes+1, indices into pairs); built on demand when null.
-  std::shared_ptr<const std::pair<std::vector<int>, std::vector<int>>> incidence;
+  /// Pairs per node; built on demand when null.
+  std::shared_ptr<const PairIncidence> incidence;
 
   /// Cost standing for "infinite": far above any reachable energy, far below overflow.
   static constexpr double kHardCost = 1e9;
@@ -43,7 +52,7 @@ struct LabelingEnergy {
 };
 
 /// Builds the per-node pair incidence of `pairs` (for LabelingEnergy::incidence).
-std::shared_ptr<const std::pair<std::vector<int>, std::vector<int>>> build_pair_incidence(
+std::shared_ptr<const PairIncidence> build_pair_incidence(
     const LabelingEnergy::Pairs& pairs, int n_nodes);
 
 struct AlphaExpansionOptions {

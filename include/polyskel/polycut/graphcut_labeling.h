@@ -66,7 +66,7 @@ class PolycubeEnergy {
   Eigen::Matrix<double, Eigen::Dynamic, 6> fidelity_;
   std::shared_ptr<const LabelingEnergy::Pairs> pairs_;
   std::shared_ptr<const std::vector<double>> pair_weights_;
-  std::shared_ptr<const std::pair<std::vector<int>, std::vector<int>>> incidence_;
+  std::shared_ptr<const PairIncidence> incidence_;
 };
 
 /// The graph-cut labelling of §2.4.1 from a feasible start (the best single label).
