@@ -6,7 +6,7 @@
 set -uo pipefail
 bin=${1:-build/bin/polyskel}
 out=${2:-out/bench/polycut}
-max_seconds=${3:-60}
+max_seconds=${3:-300}
 shift $(( $# < 3 ? $# : 3 ))
 [ "${1:-}" = "--" ] && shift
 extra=("$@")

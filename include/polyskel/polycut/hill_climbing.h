@@ -37,7 +37,10 @@ struct HillClimbingOptions {
   double bias_radius_rel = 0.05;       ///< §2.4.2: bias radius, fraction of the bbox diagonal
   HillClimbingStrategy strategy = HillClimbingStrategy::Auto;
   int max_iterations = 600;            ///< iteration cap (thesis: "a few dozen to a few hundred")
-  double max_seconds = 120.0;          ///< wall-clock cap
+  /// Wall-clock cap: a safety net set above what the iteration cap takes on a 20-30K mesh,
+  /// so that on such meshes the iteration cap decides and the result does not depend on the
+  /// machine's speed or load (the labelling is deterministic unless this cap fires).
+  double max_seconds = 300.0;
   /// auto: iterations without progress before thawing the frozen charts around the turning
   /// points left and restarting every branch from the best one (beyond the thesis).
   int stall_iterations = 30;
