@@ -5,7 +5,9 @@
 // of both in one run (CPU seconds of the process, all threads: the machine is shared), and writes meshes, ground-truth axes (.gt.xyz) and skeletons to OUTDIR
 // for /work/shared/tools/skel_eval.py.
 //
-// usage: polyskel_bench_accurate [OUTDIR] [--no-cgal] [--only NAME] [--method accurate|naive]
+// usage: polyskel_bench_accurate [OUTDIR] [--no-cgal] [--only NAME] [--variant coarse|fine|noisy] [--method accurate|naive]
+//        [--resolution N] [--step DEG] [--sweep DEG] [--sequences K] [--no-stop] [--stop-block N] [--stop-fraction F] [--gap-length X]
+//        [--smoothing N]
 
 #include <fmt/format.h>
 
@@ -108,6 +110,11 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--sequences") && i + 1 < argc) acc.sequences = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--step") && i + 1 < argc) acc.step_deg = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--no-stop")) acc.stop_rule = false;
+    else if (!std::strcmp(argv[i], "--gap-length") && i + 1 < argc) acc.gap_length = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--smoothing") && i + 1 < argc) acc.smoothing_iterations = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--stop-fraction") && i + 1 < argc) acc.stop_new_fraction = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--stop-block") && i + 1 < argc) acc.stop_block = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--sweep") && i + 1 < argc) acc.sweep_deg = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--smoothing-px") && i + 1 < argc) acc.symmetry.smoothing_px = std::atof(argv[++i]);
     else out = argv[i];
   }

@@ -7,6 +7,7 @@
 #include "polyskel/core/error.h"
 #include "polyskel/skeleton/accurate_skeleton.h"
 #include "polyskel/skeleton/perceptual_skeleton.h"
+#include "skeleton/detail/solid_probe.h"
 #include "skeleton/tube_axes.h"
 
 namespace polyskel::skeleton {
@@ -60,6 +61,91 @@ TEST(AccurateSkeleton, TorusAxisIsCentredWithOneLoop) {
   EXPECT_GT(r.stats.cloud_points, 100);
   EXPECT_GT(r.stats.views, 0);
   EXPECT_LE(r.stats.views, 3 * 60);
+}
+
+TEST(AccurateSkeleton, SolidProbeTellsTheInsideOfATorus) {
+  const auto tubes = test::axis_tubes();
+  const TriMesh m = test::axis_tube_mesh(tubes[0], false);  // torus: axis radius 1, tube 0.3
+  const detail::SolidProbe probe(m, Eigen::Matrix3d::Identity(), 128);
+  for (int k = 0; k < 12; ++k) {
+    const double a = k * M_PI / 6.0;
+    EXPECT_TRUE(probe.inside(Vec3(std::cos(a), std::sin(a), 0.0)));         // on the axis
+    EXPECT_TRUE(probe.inside(Vec3(1.2 * std::cos(a), 1.2 * std::sin(a), 0.1)));
+    EXPECT_FALSE(probe.inside(Vec3(0.5 * std::cos(a), 0.5 * std::sin(a), 0.0)));  // the hole
+    EXPECT_FALSE(probe.inside(Vec3(std::cos(a), std::sin(a), 0.5)));      // above the tube
+  }
+  EXPECT_GT(probe.inside_fraction(Vec3(0.9, 0.0, 0.0), Vec3(1.1, 0.0, 0.0)), 0.99);
+  const double across = probe.inside_fraction(Vec3(-1.0, 0.0, 0.0), Vec3(1.0, 0.0, 0.0));  // through the hole
+  EXPECT_GT(across, 0.2);
+  EXPECT_LT(across, 0.4);
+}
+
+// A cloud along the axis of a torus (radius 1, thickness 0.3) with a 40 degree hole, as
+// occlusions leave it; `inside` says whether segments stay in the tube.
+struct RingCloud {
+  Eigen::MatrixX3d points;
+  Eigen::VectorXd radius;
+};
+RingCloud ring_with_gap() {
+  const int n = 320;
+  RingCloud c;
+  c.points.resize(n, 3);
+  c.radius = Eigen::VectorXd::Constant(n, 0.3);
+  for (int i = 0; i < n; ++i) {
+    const double a = (20.0 + 320.0 * i / (n - 1)) * M_PI / 180.0;
+    c.points.row(i) << std::cos(a), std::sin(a), 0.0;
+  }
+  return c;
+}
+double fraction_in_tube(const Vec3& a, const Vec3& b) {
+  int in = 0;
+  const int n = 50;
+  for (int k = 0; k <= n; ++k) {
+    const Vec3 p = a + (b - a) * (static_cast<double>(k) / n);
+    const double rho = std::hypot(p.x(), p.y());
+    in += std::hypot(rho - 1.0, p.z()) < 0.3 ? 1 : 0;
+  }
+  return static_cast<double>(in) / (n + 1);
+}
+
+TEST(AccurateSkeleton, HolesInTheCloudCloseALoopOnlyWhenTheGenusAllowsIt) {
+  const RingCloud c = ring_with_gap();
+  AccurateSkeletonOptions o;
+  ShapeConstraints shape;
+  shape.inside_fraction = fraction_in_tube;
+  shape.max_loops = 1;
+  AccurateSkeletonStats stats;
+  SkeletonStats st = compute_stats(curves_from_cloud(c.points, c.radius, 0.01, o, &stats, shape));
+  EXPECT_EQ(st.loops, 1);
+  EXPECT_EQ(st.components, 1);
+  EXPECT_EQ(st.leaves, 0);
+  shape.max_loops = 0;  // a genus-0 shape: the ends stay apart
+  st = compute_stats(curves_from_cloud(c.points, c.radius, 0.01, o, &stats, shape));
+  EXPECT_EQ(st.loops, 0);
+  EXPECT_EQ(st.components, 1);
+  EXPECT_EQ(st.leaves, 2);
+}
+
+TEST(AccurateSkeleton, CurvesAcrossHolesStayInsideTheShape) {
+  // Two collinear branches whose facing ends are 1.2 apart (4 thicknesses): one tube with a
+  // hidden stretch, or two parts; only the shape test tells.
+  const int n = 100;
+  Eigen::MatrixX3d P(2 * n, 3);
+  for (int i = 0; i < n; ++i) {
+    P.row(i) << -0.6 - 2.0 * i / (n - 1), 0.0, 0.0;
+    P.row(n + i) << 0.6 + 2.0 * i / (n - 1), 0.0, 0.0;
+  }
+  const Eigen::VectorXd R = Eigen::VectorXd::Constant(2 * n, 0.3);
+  AccurateSkeletonOptions o;
+  ShapeConstraints one_tube;
+  one_tube.inside_fraction = [](const Vec3&, const Vec3&) { return 1.0; };
+  one_tube.max_loops = 0;
+  EXPECT_EQ(compute_stats(curves_from_cloud(P, R, 0.01, o, nullptr, one_tube)).components, 1);
+  ShapeConstraints two_parts;
+  two_parts.inside_fraction = [](const Vec3& a, const Vec3& b) {
+    return (std::abs(a.x()) > 0.5 && std::abs(b.x()) > 0.5 && a.x() * b.x() > 0) ? 1.0 : 0.0;
+  };
+  EXPECT_EQ(compute_stats(curves_from_cloud(P, R, 0.01, o, nullptr, two_parts)).components, 2);
 }
 
 TEST(AccurateSkeleton, MaximalBallsGiveOneSpherePerNode) {
