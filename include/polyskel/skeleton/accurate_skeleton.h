@@ -19,7 +19,9 @@
 /// | bundles of the same 3D point grouped | §5.2.2 second pass | `merge_px` (1.5) |
 /// | thickness = min DT over the bundle | §5.2.4 | - |
 /// | 1D MLS (PCA line projection) | §5.2.5 | `mls_iterations` (3), `mls_radius_px` (4) |
+/// | back-projected points outside the shape dropped | beyond §5.2.3 | - |
 /// | graph, loops, pruning, smoothing | §5.2.5 | `node_spacing`, `loop_length`, `prune_length`, `smoothing_iterations` |
+/// | curves across the cloud's holes, inside the shape, loops <= genus | beyond §5.2.5 | `gap_length`, `join_inside_fraction` |
 /// | stop rule: no new 3D points from new views | §5.2.7 asks for it | `stop_rule` (on), `stop_block` (10 views) |
 ///
 /// Deviations (and why):
@@ -47,6 +49,23 @@
 ///   sequence, e.g. where helix turns overlap), and the polylines get Taubin lambda/mu smoothing
 ///   (a Laplacian smoothing that does not shrink closed loops; plain Laplacian pulls a torus
 ///   axis inwards by ~0.5% of the diagonal).
+/// - The shape's solid is known (a surface is required anyway): an inside test from the
+///   surface crossings along the pixel columns of three orthographic images (parity, majority
+///   of the three; skeleton/detail/solid_probe.h). Back-projected points outside it are
+///   mismatches and are dropped (a bundle that took the left leg in some views and the right
+///   leg in others meets between the legs: camel 267 of 945 points). Every curve the graph
+///   stage adds where the cloud has holes must be at least `join_inside_fraction` inside:
+///   gap curves, joins of a leaf to the branch it points at (within 60 degrees, closer than
+///   `gap_length` x thickness: the cloud thins out at joints, so branches stop short of them),
+///   bridges between components (nearest inside pair first; the straight fallback within
+///   `bridge_length` x thickness only for the components no inside pair joins), and the
+///   loops still missing (nearest inside node pairs whose graph path is longer than
+///   `loop_length` x thickness).
+/// - No step makes more loops than the shape's genus when the mesh is a closed manifold (the
+///   naive method caps its loop recovery the same way): loops close only where the cloud
+///   itself or an inside curve closes them, and never beyond the genus.
+/// - The largest component is never dropped as noise (a fist's skeleton is shorter than its
+///   thickness).
 /// - Phi counts surface sheets, not triangles: crossings of a pixel's ray closer in depth than
 ///   `phi_merge_px` pixels are one sheet. The thesis' stencil count (every crossing) sees a
 ///   noisy surface (0.5% of the diagonal along the normals) fold over itself everywhere and
