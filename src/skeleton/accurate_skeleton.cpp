@@ -340,6 +340,10 @@ struct E {
   double len;
   int a, b;
 };
+// Shortest first; ties by node indices (deterministic).
+bool shorter(const E& x, const E& y) {
+  return x.len < y.len || (x.len == y.len && (x.a < y.a || (x.a == y.a && x.b < y.b)));
+}
 
 // Nodes with positions and thickness, weighted adjacency, and the nodes still in use.
 struct WorkGraph {
@@ -657,9 +661,7 @@ struct CurveJoiner {
         cand.push_back({d, i, v});
       }
     }
-    std::sort(cand.begin(), cand.end(), [](const E& x, const E& y) {
-      return x.len < y.len || (x.len == y.len && (x.a < y.a || (x.a == y.a && x.b < y.b)));
-    });
+    std::sort(cand.begin(), cand.end(), shorter);
     std::vector<char> done(leaves.size(), 0);
     int joins = 0;
     for (const E& c : cand) {
@@ -696,9 +698,7 @@ struct CurveJoiner {
       for (const E& e : best)
         if (e.a >= 0) cand.push_back(e);
     }
-    std::sort(cand.begin(), cand.end(), [](const E& x, const E& y) {
-      return x.len < y.len || (x.len == y.len && (x.a < y.a || (x.a == y.a && x.b < y.b)));
-    });
+    std::sort(cand.begin(), cand.end(), shorter);
     int bridges = 0;
     const auto bridge = [&](const E& e) {
       w.add_chain(e.a, straight(w.x(e.a), w.x(e.b)), e.b);
@@ -741,9 +741,7 @@ struct CurveJoiner {
         const double d = (w.x(u) - w.x(v)).norm();
         if (d <= o.gap_length * std::max(w.r(u), w.r(v))) cand.push_back({d, u, v});
       }
-    std::sort(cand.begin(), cand.end(), [](const E& x, const E& y) {
-      return x.len < y.len || (x.len == y.len && (x.a < y.a || (x.a == y.a && x.b < y.b)));
-    });
+    std::sort(cand.begin(), cand.end(), shorter);
     int added = 0;
     for (const E& e : cand) {
       if (!budget.allows_loop(w)) break;
@@ -818,9 +816,7 @@ SkeletonGraph curves_from_cloud(const Eigen::MatrixX3d& points, const Eigen::Vec
   }
   std::vector<E> edges;
   for (const auto& [ab, len] : links) edges.push_back({len, ab.first, ab.second});
-  std::sort(edges.begin(), edges.end(), [](const E& x, const E& y) {
-    return x.len < y.len || (x.len == y.len && (x.a < y.a || (x.a == y.a && x.b < y.b)));
-  });
+  std::sort(edges.begin(), edges.end(), shorter);
   // Spanning forest, then the links that close a long cycle (loops).
   WorkGraph w{std::move(X), std::move(R), {}, std::vector<char>(static_cast<std::size_t>(N), 1)};
   w.adj.resize(static_cast<std::size_t>(N));
