@@ -129,6 +129,7 @@ int run_polycube(PolycubeArguments& a) {
                           {"flipped_triangles", volume->n_flipped_faces},
                           {"flipped_triangles_before_improvement", volume->n_flipped_faces_initial},
                           {"split_chords", volume->n_split_chords},
+                          {"absorbed_small_charts", volume->small_charts.n_absorbed},
                           {"tets", volume->tets.T.rows()},
                           {"angle_distortion", volume->distortion.angle},
                           {"area_distortion", volume->distortion.area},
@@ -147,6 +148,7 @@ int run_polycube(PolycubeArguments& a) {
                        {"unlocated_vertices", volume->hex.n_unlocated_vertices},
                        {"smoothing_inverted_corners_before", volume->hex_smoothing.n_inverted_corners_before},
                        {"smoothing_inverted_corners_after", volume->hex_smoothing.n_inverted_corners_after},
+                       {"smoothing_sliding_vertices", volume->hex_smoothing.n_sliding_vertices},
                        {"scaled_jacobian_min", hq.min},
                        {"scaled_jacobian_mean", hq.mean},
                        {"scaled_jacobian_p01", hq.p01},
@@ -269,6 +271,12 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
   command->add_option("--hex-padding", a->volume.hex_meshing.padding,
                       "boundary padding layer thickness in grid units, [0, 0.5) (0: none)")
       ->check(CLI::Range(0.0, 0.49))->capture_default_str();
+  command->add_option("--absorb-charts", a->volume.small_charts.max_faces,
+                      "before the PolyCube, charts of at most this many triangles take a neighbour's label "
+                      "when the labelling stays valid (0: never)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  command->add_flag("!--no-hex-sliding", a->volume.hex_smoothing.slide_boundary,
+                    "keep the hex boundary vertices where the map puts them (no sliding on the input)");
   command->add_flag("!--no-refine", a->options.refine_when_needed, "never refine a mesh too coarse to label");
   command->add_flag("--json", a->as_json, "print the report as JSON on stdout");
   command->add_flag("--png", a->png, "also write labeling.png (and polycube.png, hex.png) into the output folder");

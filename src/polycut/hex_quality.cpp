@@ -21,22 +21,24 @@ constexpr std::array<std::array<int, 3>, 8> kCornerEdges = {
     {{1, 3, 4}, {2, 0, 5}, {3, 1, 6}, {0, 2, 7}, {7, 5, 0}, {4, 6, 1}, {5, 7, 2}, {6, 4, 3}}};
 }  // namespace
 
+double hex_scaled_jacobian(const Eigen::MatrixX3d& V, const Eigen::Matrix<int, Eigen::Dynamic, 8>& H, Eigen::Index h) {
+  double worst = 1.0;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 x = V.row(H(h, c)).transpose();
+    const auto& n = kCornerEdges[static_cast<size_t>(c)];
+    const Vec3 e1 = V.row(H(h, n[0])).transpose() - x;
+    const Vec3 e2 = V.row(H(h, n[1])).transpose() - x;
+    const Vec3 e3 = V.row(H(h, n[2])).transpose() - x;
+    const double denominator = e1.norm() * e2.norm() * e3.norm();
+    const double value = denominator > 0.0 ? e1.dot(e2.cross(e3)) / denominator : -1.0;
+    worst = std::min(worst, value);
+  }
+  return worst;
+}
+
 Eigen::VectorXd hex_scaled_jacobians(const HexMesh& mesh) {
   Eigen::VectorXd sj(mesh.H.rows());
-  tbb::parallel_for(Eigen::Index{0}, mesh.H.rows(), [&](Eigen::Index h) {
-    double worst = 1.0;
-    for (int c = 0; c < 8; ++c) {
-      const Vec3 x = mesh.V.row(mesh.H(h, c)).transpose();
-      const auto& n = kCornerEdges[static_cast<size_t>(c)];
-      const Vec3 e1 = mesh.V.row(mesh.H(h, n[0])).transpose() - x;
-      const Vec3 e2 = mesh.V.row(mesh.H(h, n[1])).transpose() - x;
-      const Vec3 e3 = mesh.V.row(mesh.H(h, n[2])).transpose() - x;
-      const double denominator = e1.norm() * e2.norm() * e3.norm();
-      const double value = denominator > 0.0 ? e1.dot(e2.cross(e3)) / denominator : -1.0;
-      worst = std::min(worst, value);
-    }
-    sj(h) = worst;
-  });
+  tbb::parallel_for(Eigen::Index{0}, mesh.H.rows(), [&](Eigen::Index h) { sj(h) = hex_scaled_jacobian(mesh.V, mesh.H, h); });
   return sj;
 }
 

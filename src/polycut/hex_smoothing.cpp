@@ -2,14 +2,27 @@
 #include "polyskel/polycut/hex_smoothing.h"
 
 #include <array>
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <memory>
 #include <vector>
 
+#include "polycut/detail/chart_projection.h"
 #include "polycut/detail/foldover_free_map.h"
+#include "polyskel/core/error.h"
 #include "polyskel/core/log.h"
 #include "polyskel/polycut/hex_quality.h"
 
 namespace polyskel::polycut {
+
+void HexSmoothingOptions::validate() const {
+  if (!(quality_threshold >= 0.0)) throw InvalidInputError("HexSmoothingOptions.quality_threshold must be >= 0");
+  if (rings < 0) throw InvalidInputError("HexSmoothingOptions.rings must be >= 0");
+  if (slide_rounds < 1) throw InvalidInputError("HexSmoothingOptions.slide_rounds must be >= 1");
+  if (!(slide_reach >= 0.0)) throw InvalidInputError("HexSmoothingOptions.slide_reach must be >= 0");
+  if (worst_hex_sweeps < 0) throw InvalidInputError("HexSmoothingOptions.worst_hex_sweeps must be >= 0");
+}
 
 namespace {
 
@@ -17,28 +30,23 @@ namespace {
 constexpr std::array<std::array<int, 3>, 8> kCornerNeighbours = {
     {{1, 3, 4}, {2, 0, 5}, {3, 1, 6}, {0, 2, 7}, {7, 5, 0}, {4, 6, 1}, {5, 7, 2}, {6, 4, 3}}};
 
-double hex_volume_estimate(const HexMesh& hexes, int h) {
-  // Mean of the corner determinants: exact for parallelepipeds.
-  double sum = 0.0;
-  for (int c = 0; c < 8; ++c) {
-    const auto& n = kCornerNeighbours[static_cast<size_t>(c)];
-    const Vec3 o = hexes.V.row(hexes.H(h, c)).transpose();
-    const Vec3 e1 = hexes.V.row(hexes.H(h, n[0])).transpose() - o, e2 = hexes.V.row(hexes.H(h, n[1])).transpose() - o,
-               e3 = hexes.V.row(hexes.H(h, n[2])).transpose() - o;
-    sum += e1.dot(e2.cross(e3));
-  }
-  return sum / 8.0;
+double corner_determinant(const Eigen::MatrixX3d& V, const HexMesh& hexes, int h, int c) {
+  const auto& n = kCornerNeighbours[static_cast<size_t>(c)];
+  const Vec3 o = V.row(hexes.H(h, c)).transpose();
+  const Vec3 e1 = V.row(hexes.H(h, n[0])).transpose() - o, e2 = V.row(hexes.H(h, n[1])).transpose() - o,
+             e3 = V.row(hexes.H(h, n[2])).transpose() - o;
+  return e1.dot(e2.cross(e3));
 }
 
-}  // namespace
+int count_inverted_corners(const HexMesh& hexes, const Eigen::MatrixX3d& V) {
+  int n = 0;
+  for (int h = 0; h < hexes.H.rows(); ++h)
+    for (int c = 0; c < 8; ++c) n += corner_determinant(V, hexes, h, c) > 0.0 ? 0 : 1;
+  return n;
+}
 
-HexSmoothingStats smooth_hex_mesh(HexMesh& hexes, const QuadMatrix& boundary_quads, const HexSmoothingOptions& options) {
-  HexSmoothingStats stats;
-  if (!options.enabled || hexes.H.rows() == 0) return stats;
-  Eigen::Matrix<char, Eigen::Dynamic, 3> free_mask = Eigen::Matrix<char, Eigen::Dynamic, 3>::Ones(hexes.V.rows(), 3);
-  for (Eigen::Index q = 0; q < boundary_quads.rows(); ++q)
-    for (int c = 0; c < 4; ++c) free_mask.row(boundary_quads(q, c)).setZero();
-  // The region: poor hexes grown by `rings` rings (hexes sharing a vertex).
+/// Vertices of the hexes below the quality threshold, grown by `rings` rings (hexes sharing a vertex).
+std::vector<char> smoothing_region(const HexMesh& hexes, const HexSmoothingOptions& options) {
   const Eigen::VectorXd quality = hex_scaled_jacobians(hexes);
   std::vector<char> in_region(static_cast<size_t>(hexes.V.rows()), 0);
   for (int h = 0; h < hexes.H.rows(); ++h)
@@ -54,39 +62,321 @@ HexSmoothingStats smooth_hex_mesh(HexMesh& hexes, const QuadMatrix& boundary_qua
     }
     in_region.swap(grown);
   }
-  for (Eigen::Index v = 0; v < free_mask.rows(); ++v) {
-    if (!in_region[static_cast<size_t>(v)]) free_mask.row(v).setZero();
-    stats.n_free_vertices += free_mask(v, 0);
-  }
-  double volume = 0.0;
-  for (int h = 0; h < hexes.H.rows(); ++h) volume += hex_volume_estimate(hexes, h);
+  return in_region;
+}
+
+/// The corner tets of every hex with a moving vertex, against a cube corner of the mean hex size.
+std::vector<detail::MapSimplex<3>> corner_simplices(const HexMesh& hexes, const std::vector<char>& moving) {
+  double volume = 0.0;  // mean of the corner determinants: exact for parallelepipeds
+  for (int h = 0; h < hexes.H.rows(); ++h)
+    for (int c = 0; c < 8; ++c) volume += corner_determinant(hexes.V, hexes, h, c) / 8.0;
   const double size = std::cbrt(std::abs(volume) / static_cast<double>(hexes.H.rows()));
   std::vector<detail::MapSimplex<3>> simplices;
   simplices.reserve(static_cast<size_t>(hexes.H.rows()) * 8);
   for (int h = 0; h < hexes.H.rows(); ++h)
     for (int c = 0; c < 8; ++c) {
+      const auto& n = kCornerNeighbours[static_cast<size_t>(c)];
       detail::MapSimplex<3> simplex;
-      simplex.vertices = {hexes.H(h, c), hexes.H(h, kCornerNeighbours[static_cast<size_t>(c)][0]),
-                          hexes.H(h, kCornerNeighbours[static_cast<size_t>(c)][1]),
-                          hexes.H(h, kCornerNeighbours[static_cast<size_t>(c)][2])};
+      simplex.vertices = {hexes.H(h, c), hexes.H(h, n[0]), hexes.H(h, n[1]), hexes.H(h, n[2])};
       simplex.axes = {0, 1, 2};
-      bool has_free = false;
-      for (int v : simplex.vertices) has_free = has_free || free_mask(v, 0) != 0;
-      if (!has_free) continue;
+      bool has_moving = false;
+      for (int v : simplex.vertices) has_moving = has_moving || moving[static_cast<size_t>(v)] != 0;
+      if (!has_moving) continue;
       detail::set_reference<3>(simplex, size * Eigen::Matrix3d::Identity());
       simplices.push_back(simplex);
     }
-  if (stats.n_free_vertices == 0) return stats;
+  return simplices;
+}
+
+/// A hex boundary vertex that slides on one chart of the input, or on the curve between two
+/// charts (the preimage of a PolyCube edge).
+struct Slider {
+  int vertex = -1;
+  int chart = -1;
+  int second_chart = -1;  ///< -1: on the chart (on the whole surface when chart is -1 too)
+  Vec3 origin = Vec3::Zero();  ///< where the map put it
+  double reach = 0.0;          ///< how far from `origin` it may go
+};
+
+/// Length of the shortest hex edge at each vertex.
+std::vector<double> shortest_hex_edges(const HexMesh& hexes) {
+  std::vector<double> shortest(static_cast<size_t>(hexes.V.rows()), std::numeric_limits<double>::infinity());
+  for (int h = 0; h < hexes.H.rows(); ++h)
+    for (int c = 0; c < 8; ++c)
+      for (int n : kCornerNeighbours[static_cast<size_t>(c)]) {
+        const double length = (hexes.V.row(hexes.H(h, n)) - hexes.V.row(hexes.H(h, c))).norm();
+        double& s = shortest[static_cast<size_t>(hexes.H(h, c))];
+        s = std::min(s, length);
+      }
+  return shortest;
+}
+
+/// Label (0..5 = +X, -X, +Y, -Y, +Z, -Z) of an outward boundary quad from its PolyCube normal.
+int quad_label(const Eigen::MatrixX3d& grid_V, const QuadMatrix& quads, Eigen::Index q) {
+  const Vec3 o = grid_V.row(quads(q, 0)).transpose();
+  const Vec3 n = (grid_V.row(quads(q, 1)).transpose() - o).cross(grid_V.row(quads(q, 3)).transpose() - o);
+  int axis = 0;
+  n.cwiseAbs().maxCoeff(&axis);
+  return 2 * axis + (n(axis) > 0.0 ? 0 : 1);
+}
+
+/// Boundary vertices of the region and where they slide: on one PolyCube face (one quad label)
+/// on that chart; on one PolyCube edge (two labels) along the curve between its two charts when
+/// the input is creased there (normals more than `feature_angle` apart), else on the whole
+/// surface, as a PolyCube corner (three labels) on a smooth part; creased corners stay. On
+/// organic inputs the chart boundaries are no features, and the hexes at PolyCube edges and
+/// corners are the worst when their vertices must follow them.
+std::vector<Slider> boundary_sliders(const HexMesh& hexes, const QuadMatrix& quads, const HexBoundarySupport& support,
+                                     const detail::ChartProjection& projection, const std::vector<char>& in_region,
+                                     double tolerance, const HexSmoothingOptions& options) {
+  const std::vector<double> shortest_edge = shortest_hex_edges(hexes);
+  const double cos_feature = std::cos(options.feature_angle_deg * 3.14159265358979323846 / 180.0);
+  std::vector<int> label_mask(static_cast<size_t>(hexes.V.rows()), 0);
+  for (Eigen::Index q = 0; q < quads.rows(); ++q) {
+    const int bit = 1 << quad_label(support.grid_V, quads, q);
+    for (int c = 0; c < 4; ++c) label_mask[static_cast<size_t>(quads(q, c))] |= bit;
+  }
+  std::vector<Slider> sliders;
+  for (int v = 0; v < hexes.V.rows(); ++v) {
+    const int mask = label_mask[static_cast<size_t>(v)];
+    if (mask == 0 || !in_region[static_cast<size_t>(v)]) continue;
+    std::vector<int> labels;
+    for (int l = 0; l < 6; ++l)
+      if (mask & (1 << l)) labels.push_back(l);
+    const Vec3 p = hexes.V.row(v).transpose();
+    // The charts under the vertex, one per label (the map put it on all of them).
+    std::vector<int> charts;
+    for (int l : labels) {
+      const std::optional<detail::ChartProjection::Foot> foot = projection.nearest_on_label(p, l);
+      if (foot && foot->distance <= tolerance) charts.push_back(foot->chart);
+    }
+    if (charts.size() != labels.size() || labels.size() > 3) continue;
+    bool creased = false;
+    for (size_t a = 0; a < charts.size(); ++a)
+      for (size_t b = a + 1; b < charts.size(); ++b)
+        creased = creased || projection.chart_normal(p, charts[a]).dot(projection.chart_normal(p, charts[b])) < cos_feature;
+    Slider slider{v, -1, -1, p, options.slide_reach * shortest_edge[static_cast<size_t>(v)]};
+    if (labels.size() == 1) {
+      slider.chart = charts[0];
+    } else if (creased && labels.size() == 2 && labels[0] / 2 != labels[1] / 2) {
+      const std::optional<detail::ChartProjection::Foot> foot = projection.nearest_on_curve(p, labels[0], labels[1]);
+      if (!foot || foot->distance > tolerance) continue;
+      slider.chart = foot->chart;
+      slider.second_chart = foot->second_chart;
+    } else if (creased) {
+      continue;  // a creased corner, or a vertex of two opposite labels: stays
+    }
+    sliders.push_back(slider);
+  }
+  return sliders;
+}
+
+/// Orthonormal frame whose first rows span the directions a slider moves in: the tangent plane
+/// of a chart (normal last) or the tangent of a curve (first).
+Eigen::Matrix3d sliding_frame(const Vec3& direction) {
+  const Vec3 d = direction.normalized();
+  const Vec3 helper = std::abs(d.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  const Vec3 u = d.cross(helper).normalized(), w = d.cross(u);
+  Eigen::Matrix3d R;
+  R.row(0) = u.transpose();
+  R.row(1) = w.transpose();
+  R.row(2) = d.transpose();
+  return R;
+}
+
+/// Closest point of the slider's chart or curve to p, within its reach of where it started:
+/// sliding is for the shape of the boundary hexes, not for moving the hex boundary along the
+/// input (free sliding lets quads grow over curved tips and cut them: spot 1.6% -> 5.4% Hausdorff).
+Vec3 slide_to(const detail::ChartProjection& projection, const Slider& s, const Vec3& p) {
+  Vec3 q = projection.project(p, s.chart, s.second_chart).point;
+  const Vec3 offset = q - s.origin;
+  if (offset.norm() > s.reach) q = projection.project(s.origin + s.reach * offset.normalized(), s.chart, s.second_chart).point;
+  return q;
+}
+
+/// The moving directions of each slider at its current position (rows of its frame).
+void update_frames(const detail::ChartProjection& projection, const std::vector<Slider>& sliders,
+                   const Eigen::MatrixX3d& V, std::vector<Eigen::Matrix3d>& frames) {
+  for (const Slider& s : sliders) {
+    const detail::ChartProjection::Foot foot = projection.project(V.row(s.vertex).transpose(), s.chart, s.second_chart);
+    Eigen::Matrix3d& frame = frames[static_cast<size_t>(s.vertex)];
+    frame = sliding_frame(foot.direction);
+    if (s.second_chart >= 0) frame.row(0).swap(frame.row(2));  // a curve: along its tangent
+  }
+}
+
+struct MeshState {
+  Eigen::MatrixX3d V;
+  int n_inverted_corners = 0;
+  double min_scaled_jacobian = -1.0;
+  [[nodiscard]] bool better_than(const MeshState& other) const {
+    return n_inverted_corners < other.n_inverted_corners ||
+           (n_inverted_corners == other.n_inverted_corners && min_scaled_jacobian > other.min_scaled_jacobian);
+  }
+};
+
+MeshState measure(const HexMesh& topology, const Eigen::MatrixX3d& V) {
+  HexMesh mesh{V, topology.H};
+  return {V, count_inverted_corners(mesh, V), hex_scaled_jacobians(mesh).minCoeff()};
+}
+
+/// Hexes of each vertex (compressed rows).
+std::pair<std::vector<int>, std::vector<int>> vertex_hexes(const HexMesh& hexes) {
+  std::vector<int> offsets(static_cast<size_t>(hexes.V.rows()) + 1, 0), items;
+  for (Eigen::Index k = 0; k < hexes.H.size(); ++k) ++offsets[static_cast<size_t>(hexes.H.data()[k]) + 1];
+  for (size_t v = 1; v < offsets.size(); ++v) offsets[v] += offsets[v - 1];
+  items.resize(static_cast<size_t>(offsets.back()));
+  std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+  for (int h = 0; h < hexes.H.rows(); ++h)
+    for (int c = 0; c < 8; ++c) items[static_cast<size_t>(fill[static_cast<size_t>(hexes.H(h, c))]++)] = h;
+  return {offsets, items};
+}
+
+/// Greedy local search on the corners of the hexes below `threshold`, worst first: each vertex
+/// moves along its allowed directions (frame rows with a nonzero mask; sliders are projected back)
+/// by halving fractions of its shortest edge whenever that raises the smallest scaled Jacobian of
+/// its hexes. The energy smoothing lowers a sum, which leaves single poor hexes; this raises the
+/// minimum directly (a pattern search on max-min quality, as in Knupp's untangling practice).
+int raise_worst_hexes(HexMesh& hexes, const std::vector<Eigen::Matrix3d>& frames,
+                      const Eigen::Matrix<char, Eigen::Dynamic, 3>& local_mask, const std::vector<Slider>& sliders,
+                      const detail::ChartProjection* projection, const HexSmoothingOptions& options) {
+  const auto [offsets, items] = vertex_hexes(hexes);
+  std::vector<int> slider_of(static_cast<size_t>(hexes.V.rows()), -1);
+  for (size_t k = 0; k < sliders.size(); ++k) slider_of[static_cast<size_t>(sliders[k].vertex)] = static_cast<int>(k);
+  auto local_min = [&](int v) {
+    double worst = 1.0;
+    for (int k = offsets[static_cast<size_t>(v)]; k < offsets[static_cast<size_t>(v) + 1]; ++k)
+      worst = std::min(worst, hex_scaled_jacobian(hexes.V, hexes.H, items[static_cast<size_t>(k)]));
+    return worst;
+  };
+  int n_moves = 0;
+  for (int sweep = 0; sweep < options.worst_hex_sweeps; ++sweep) {
+    const std::vector<double> shortest_edge = shortest_hex_edges(hexes);
+    const Eigen::VectorXd quality = hex_scaled_jacobians(hexes);
+    std::vector<int> poor;
+    for (int h = 0; h < hexes.H.rows(); ++h)
+      if (quality(h) < options.worst_hex_threshold) poor.push_back(h);
+    std::stable_sort(poor.begin(), poor.end(), [&](int a, int b) { return quality(a) < quality(b); });
+    std::vector<char> seen(static_cast<size_t>(hexes.V.rows()), 0);
+    int sweep_moves = 0;
+    for (int h : poor)
+      for (int c = 0; c < 8; ++c) {
+        const int v = hexes.H(h, c);
+        if (seen[static_cast<size_t>(v)] || !local_mask.row(v).any()) continue;
+        seen[static_cast<size_t>(v)] = 1;
+        double current = local_min(v);
+        const double edge = shortest_edge[static_cast<size_t>(v)];
+        for (double fraction = 0.2; fraction > 0.01; fraction *= 0.5)
+          for (int j = 0; j < 3; ++j) {
+            if (!local_mask(v, j)) continue;
+            for (double sign : {1.0, -1.0}) {
+              const Eigen::RowVector3d before = hexes.V.row(v);
+              Vec3 p = before.transpose() + sign * fraction * edge * frames[static_cast<size_t>(v)].row(j).transpose();
+              const int s = slider_of[static_cast<size_t>(v)];
+              if (s >= 0) p = slide_to(*projection, sliders[static_cast<size_t>(s)], p);
+              hexes.V.row(v) = p.transpose();
+              const double trial = local_min(v);
+              if (trial > current + 1e-12) {
+                current = trial;
+                ++sweep_moves;
+              } else {
+                hexes.V.row(v) = before;
+              }
+            }
+          }
+      }
+    n_moves += sweep_moves;
+    if (sweep_moves == 0) break;
+  }
+  return n_moves;
+}
+
+HexSmoothingStats smooth(HexMesh& hexes, const QuadMatrix& boundary_quads, const HexBoundarySupport* support,
+                         const HexSmoothingOptions& options) {
+  options.validate();
+  HexSmoothingStats stats;
+  if (!options.enabled || hexes.H.rows() == 0) return stats;
+  const std::vector<char> in_region = smoothing_region(hexes, options);
+  std::vector<char> on_boundary(static_cast<size_t>(hexes.V.rows()), 0);
+  for (Eigen::Index q = 0; q < boundary_quads.rows(); ++q)
+    for (int c = 0; c < 4; ++c) on_boundary[static_cast<size_t>(boundary_quads(q, c))] = 1;
+  std::vector<char> moving(static_cast<size_t>(hexes.V.rows()), 0);
+  Eigen::Matrix<char, Eigen::Dynamic, 3> local_mask = Eigen::Matrix<char, Eigen::Dynamic, 3>::Zero(hexes.V.rows(), 3);
+  for (Eigen::Index v = 0; v < hexes.V.rows(); ++v)
+    if (in_region[static_cast<size_t>(v)] && !on_boundary[static_cast<size_t>(v)]) {
+      moving[static_cast<size_t>(v)] = 1;
+      local_mask.row(v).setOnes();
+      ++stats.n_free_vertices;
+    }
+  const MeshState initial = measure(hexes, hexes.V);
+  std::vector<Slider> sliders;
+  std::unique_ptr<detail::ChartProjection> projection;
+  if (support != nullptr && options.slide_boundary) {
+    projection = std::make_unique<detail::ChartProjection>(support->surface, support->labeling, support->chart_of_face);
+    const double tolerance = 1e-9 * (hexes.V.colwise().maxCoeff() - hexes.V.colwise().minCoeff()).norm();
+    sliders = boundary_sliders(hexes, boundary_quads, *support, *projection, in_region, tolerance, options);
+    for (const Slider& s : sliders) {
+      moving[static_cast<size_t>(s.vertex)] = 1;
+      local_mask(s.vertex, 0) = 1;
+      if (s.second_chart < 0) local_mask(s.vertex, 1) = 1;  // in a tangent plane (a chart or the surface)
+    }
+    stats.n_sliding_vertices = static_cast<int>(sliders.size());
+  }
+  if (stats.n_free_vertices + stats.n_sliding_vertices == 0) return stats;
+  const std::vector<detail::MapSimplex<3>> simplices = corner_simplices(hexes, moving);
+
+  // Tethers: at a displacement of `reach`, about the energy of one ideal hex (8 corner tets of
+  // weight size^3 / 6 and energy ~3), so the sliders move for poor hexes, not for small gains.
+  const double reference_hex_volume = 6.0 * simplices.front().weight;
+  std::vector<detail::Tether> tethers;
+  for (const Slider& s : sliders)
+    if (s.reach > 0.0) tethers.push_back({s.vertex, s.origin, 4.0 * reference_hex_volume / (s.reach * s.reach)});
+  MeshState best = initial;
   Eigen::MatrixX3d V = hexes.V;
-  const detail::FoldoverFreeStats result = detail::optimise_foldover_free(simplices, free_mask, V, options.energy);
-  stats.n_inverted_corners_before = result.n_inverted_before;
-  stats.n_inverted_corners_after = result.n_inverted_after;
-  // Never worse: keep the smoothed mesh unless it has more inverted corners.
-  if (result.n_inverted_after <= result.n_inverted_before) hexes.V = V;
-  logger().debug("hex smoothing: {} free vertices, inverted corners {} -> {}, {} outer iterations, {} evaluations",
-                 stats.n_free_vertices, result.n_inverted_before, result.n_inverted_after, result.n_outer_iterations,
-                 result.n_evaluations);
+  std::vector<Eigen::Matrix3d> frames(static_cast<size_t>(V.rows()), Eigen::Matrix3d::Identity());
+  const int rounds = sliders.empty() ? 1 : options.slide_rounds;
+  for (int round = 0; round < rounds; ++round) {
+    if (projection) update_frames(*projection, sliders, V, frames);
+    const detail::FoldoverFreeStats result =
+        detail::optimise_foldover_free_in_frames(simplices, frames, local_mask, tethers, V, options.energy);
+    logger().debug("hex smoothing round {}: {} free and {} sliding vertices, inverted corners {} -> {}, {} outer iterations",
+                   round, stats.n_free_vertices, stats.n_sliding_vertices, result.n_inverted_before,
+                   result.n_inverted_after, result.n_outer_iterations);
+    // Back onto the input: the tangent moves leave the curved surface by second-order amounts.
+    // Unclamped: snapping to the reach here would invert what the optimisation just untangled.
+    for (const Slider& s : sliders)
+      V.row(s.vertex) = projection->project(V.row(s.vertex).transpose(), s.chart, s.second_chart).point.transpose();
+    MeshState state = measure(hexes, V);
+    if (state.better_than(best)) best = std::move(state);
+  }
+  hexes.V = best.V;  // never worse than the input: `best` starts there
+  if (options.worst_hex_sweeps > 0) {
+    if (projection) update_frames(*projection, sliders, hexes.V, frames);  // at the final positions
+    // Each move raises the smallest scaled Jacobian of the vertex's hexes, so the mesh minimum
+    // never drops; kept unless it inverts more corners (possible only around inverted hexes).
+    stats.n_worst_hex_moves = raise_worst_hexes(hexes, frames, local_mask, sliders, projection.get(), options);
+    logger().debug("hex smoothing: {} moves raising the worst hexes", stats.n_worst_hex_moves);
+    MeshState raised = measure(hexes, hexes.V);
+    if (best.better_than(raised)) {
+      hexes.V = best.V;
+    } else {
+      best = std::move(raised);
+    }
+  }
+  stats.n_inverted_corners_before = initial.n_inverted_corners;
+  stats.n_inverted_corners_after = best.n_inverted_corners;
   return stats;
+}
+
+}  // namespace
+
+HexSmoothingStats smooth_hex_mesh(HexMesh& hexes, const QuadMatrix& boundary_quads, const HexSmoothingOptions& options) {
+  return smooth(hexes, boundary_quads, nullptr, options);
+}
+
+HexSmoothingStats smooth_hex_mesh(HexMesh& hexes, const QuadMatrix& boundary_quads, const HexBoundarySupport& support,
+                                  const HexSmoothingOptions& options) {
+  return smooth(hexes, boundary_quads, &support, options);
 }
 
 }  // namespace polyskel::polycut

@@ -10,11 +10,13 @@
 namespace polyskel::polycut {
 
 void PolycubeVolumeOptions::validate() const {
+  small_charts.validate();
   tet_meshing.validate();
   positioning.validate();
   surface_map.validate();
   quantization.validate();
   hex_meshing.validate();
+  hex_smoothing.validate();
 }
 
 PolycubeVolumeResult run_polycube_volume(const TriMesh& input_surface, const Labeling& input_labeling,
@@ -24,14 +26,16 @@ PolycubeVolumeResult run_polycube_volume(const TriMesh& input_surface, const Lab
   Timer timer;
   report_progress(progress, "tet meshing", 0.0);
   result.surface = input_surface;
-  result.labeling = input_labeling;
+  Labeling absorbed_labeling = input_labeling;
+  result.small_charts = absorb_small_charts(input_surface, absorbed_labeling, options.small_charts);
+  result.labeling = absorbed_labeling;
   result.n_split_chords = split_chart_chords(result.surface, result.labeling);
   if (result.n_split_chords > 0 && detail::find_self_intersection(result.surface) &&
       !detail::find_self_intersection(input_surface)) {
     // Rounding of a midpoint between nearly coplanar slivers: keep the input as it is.
     logger().warn("chord splitting made the surface self-intersect by round-off: {} chords kept", result.n_split_chords);
     result.surface = input_surface;
-    result.labeling = input_labeling;
+    result.labeling = absorbed_labeling;
     result.n_split_chords = 0;
   }
   const TriMesh& surface = result.surface;
@@ -85,7 +89,8 @@ PolycubeVolumeResult run_polycube_volume(const TriMesh& input_surface, const Lab
   result.hex = build_hex_mesh(result.tets, result.quantized.V, surface.n_vertices(), options.hex_meshing);
   result.times.emplace_back("hex meshing", timer.seconds());
   timer.reset();
-  result.hex_smoothing = smooth_hex_mesh(result.hex.hexes, result.hex.boundary_quads, options.hex_smoothing);
+  const HexBoundarySupport support{surface, labeling, result.chart_of_face, result.hex.grid_V};
+  result.hex_smoothing = smooth_hex_mesh(result.hex.hexes, result.hex.boundary_quads, support, options.hex_smoothing);
   result.times.emplace_back("hex smoothing", timer.seconds());
   timer.reset();
   result.hex_scaled_jacobian = hex_scaled_jacobians(result.hex.hexes);

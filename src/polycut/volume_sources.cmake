@@ -1,5 +1,6 @@
 # Volumetric stages of PolyCut (tets, deformation, positioning, map, hex), owned by the volume work.
 set(POLYCUT_VOLUME_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/small_chart_absorption.cpp
   ${CMAKE_CURRENT_LIST_DIR}/tet_meshing.cpp
   ${CMAKE_CURRENT_LIST_DIR}/polycube_deformation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/polycube_positioning.cpp
@@ -15,4 +16,5 @@ set(POLYCUT_VOLUME_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/hex_smoothing.cpp
   ${CMAKE_CURRENT_LIST_DIR}/hex_quality.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/triangle_bvh.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/chart_projection.cpp
   ${CMAKE_CURRENT_LIST_DIR}/polycube_volume.cpp)

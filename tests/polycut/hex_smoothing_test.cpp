@@ -3,7 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "polyskel/polycut/graphcut_labeling.h"
 #include "polyskel/polycut/hex_quality.h"
+#include "support/shapes.h"
 
 namespace polyskel::polycut {
 namespace {
@@ -77,6 +83,87 @@ TEST(HexSmoothing, disabled_leaves_the_mesh_alone) {
   options.enabled = false;
   smooth_hex_mesh(mesh, quads, options);
   EXPECT_TRUE(mesh.V == before.V);
+}
+
+}  // namespace
+}  // namespace polyskel::polycut
+
+namespace polyskel::polycut {
+namespace {
+
+/// The surface of [0, n]^3 (8 x 8 quads per side), its closest-axis labelling, one chart per side.
+struct BoxSupport {
+  TriMesh surface;
+  Labeling labels;
+  Eigen::VectorXi charts;
+};
+BoxSupport box_support(int n) {
+  BoxSupport box;
+  box.surface = test::grid_cube(8);
+  box.surface.V *= static_cast<double>(n);
+  box.labels = compute_closest_axis_labeling(box.surface);
+  box.charts = box.labels;  // a cube: one chart per label
+  return box;
+}
+
+double distance_to_box_surface(const Eigen::RowVector3d& p, double n) {
+  double inside = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < 3; ++a) inside = std::min({inside, std::abs(p(a)), std::abs(n - p(a))});
+  return inside;
+}
+
+TEST(HexSmoothing, boundary_vertices_slide_on_the_input_and_creases_keep_their_vertices) {
+  constexpr int n = 4;
+  auto [mesh, quads] = hex_grid(n);
+  const Eigen::MatrixX3d grid = mesh.V;
+  // A face vertex pushed within its side, an edge vertex along its (creased) cube edge.
+  const int face_vertex = (0 * 5 + 2) * 5 + 2, edge_vertex = (0 * 5 + 0) * 5 + 2;
+  mesh.V.row(face_vertex) << 2.7, 2.45, 0.0;
+  mesh.V.row(edge_vertex) << 2.6, 0.0, 0.0;
+  HexMesh fixed = mesh;
+  HexSmoothingOptions whole_mesh;
+  whole_mesh.quality_threshold = 1.0 + 1e-9;
+  smooth_hex_mesh(fixed, quads, whole_mesh);
+  const BoxSupport box = box_support(n);
+  const HexBoundarySupport support{box.surface, box.labels, box.charts, grid};
+  const HexMesh before = mesh;
+  const HexSmoothingStats stats = smooth_hex_mesh(mesh, quads, support, whole_mesh);
+  EXPECT_GT(stats.n_sliding_vertices, 0);
+  for (Eigen::Index q = 0; q < quads.rows(); ++q)
+    for (int c = 0; c < 4; ++c) {
+      const int v = quads(q, c);
+      EXPECT_LE(distance_to_box_surface(mesh.V.row(v), n), 1e-9);
+      int on_planes_before = 0, on_planes_after = 0;  // 2: on a cube edge, 3: a corner
+      for (int a = 0; a < 3; ++a) {
+        on_planes_before += grid(v, a) == 0.0 || grid(v, a) == n ? 1 : 0;
+        on_planes_after += std::abs(mesh.V(v, a)) <= 1e-9 || std::abs(mesh.V(v, a) - n) <= 1e-9 ? 1 : 0;
+      }
+      EXPECT_GE(on_planes_after, on_planes_before);
+      if (on_planes_before == 3) EXPECT_TRUE(mesh.V.row(v) == before.V.row(v));
+    }
+  EXPECT_FALSE(mesh.V.row(face_vertex) == before.V.row(face_vertex));
+  EXPECT_FALSE(mesh.V.row(edge_vertex) == before.V.row(edge_vertex));
+  const double sliding_min = scaled_jacobian_stats(hex_scaled_jacobians(mesh)).min;
+  EXPECT_GT(sliding_min, scaled_jacobian_stats(hex_scaled_jacobians(fixed)).min);
+  EXPECT_GT(sliding_min, scaled_jacobian_stats(hex_scaled_jacobians(before)).min);
+}
+
+TEST(HexSmoothing, sliding_is_deterministic_and_can_be_turned_off) {
+  constexpr int n = 3;
+  auto [mesh, quads] = hex_grid(n);
+  const Eigen::MatrixX3d grid = mesh.V;
+  mesh.V.row((0 * 4 + 1) * 4 + 1) << 1.5, 1.4, 0.0;
+  const BoxSupport box = box_support(n);
+  const HexBoundarySupport support{box.surface, box.labels, box.charts, grid};
+  HexMesh a = mesh, b = mesh, off = mesh;
+  smooth_hex_mesh(a, quads, support);
+  smooth_hex_mesh(b, quads, support);
+  EXPECT_TRUE(a.V == b.V);
+  HexSmoothingOptions no_sliding;
+  no_sliding.slide_boundary = false;
+  smooth_hex_mesh(off, quads, support, no_sliding);
+  for (Eigen::Index q = 0; q < quads.rows(); ++q)
+    for (int c = 0; c < 4; ++c) EXPECT_TRUE(off.V.row(quads(q, c)) == mesh.V.row(quads(q, c)));
 }
 
 }  // namespace

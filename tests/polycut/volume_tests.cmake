@@ -5,4 +5,5 @@ set(POLYCUT_VOLUME_TESTS
   ${CMAKE_CURRENT_LIST_DIR}/surface_map_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/polycube_volume_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/hex_meshing_test.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/hex_smoothing_test.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/hex_smoothing_test.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/small_chart_absorption_test.cpp)

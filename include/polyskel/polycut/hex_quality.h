@@ -19,6 +19,8 @@ namespace polyskel::polycut {
 
 /// Scaled Jacobian of each hex (VTK/MEDIT corner order).
 Eigen::VectorXd hex_scaled_jacobians(const HexMesh& mesh);
+/// Scaled Jacobian of hex h of (V, H).
+double hex_scaled_jacobian(const Eigen::MatrixX3d& V, const Eigen::Matrix<int, Eigen::Dynamic, 8>& H, Eigen::Index h);
 
 struct ScaledJacobianStats {
   double min = 0.0;

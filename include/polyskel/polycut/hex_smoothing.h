@@ -4,8 +4,13 @@
 /// Untangling and smoothing of the PolyCube hex mesh (hex_meshing.h): the interior hex vertices
 /// minimise the foldover-free energy (map_distortion.h, MapEnergyOptions) of the eight corner
 /// tets of every hex — corner c and its three edge neighbours, whose determinant is the corner
-/// Jacobian of the scaled Jacobian — against the corner of a cube of the mean hex size. The
-/// boundary vertices stay where the map put them, on the input surface.
+/// Jacobian of the scaled Jacobian — against the corner of a cube of the mean hex size. With the
+/// input surface given (HexBoundarySupport), the boundary vertices slide on it: a vertex on one
+/// PolyCube face moves in the tangent plane of its input chart, a vertex on a PolyCube edge along
+/// the tangent of the curve between its two charts where the input is creased there (else on the
+/// surface, as do corners on smooth parts), then all are projected back (closest point on that
+/// chart, curve or the surface), `slide_rounds` times; creased PolyCube corners stay. Without it, the boundary
+/// vertices stay where the map put them, on the input surface.
 ///
 /// References:
 ///  - V. Garanzha et al., "Foldover-free maps in 50 lines of code", ACM TOG 40(4), 2021 (energy).
@@ -16,6 +21,7 @@
 /// hex meshes since Gregson et al. 2011.
 
 #include "polyskel/polycut/hex_meshing.h"
+#include "polyskel/polycut/labeling.h"
 #include "polyskel/polycut/map_distortion.h"
 
 namespace polyskel::polycut {
@@ -28,15 +34,49 @@ struct HexSmoothingOptions {
   int rings = 2;
   /// Shape term dominant: the scaled Jacobian measures shape, sizes follow the map.
   MapEnergyOptions energy{.theta = 0.1, .max_outer_iterations = 30, .max_lbfgs_iterations = 100, .max_untangled_iterations = 5};
+  /// Boundary vertices slide on the input (needs HexBoundarySupport). The poor hexes are boundary
+  /// hexes whose boundary corners the map fixes; measured in docs/polycut_volume.md.
+  bool slide_boundary = true;
+  /// Tangent optimisation + projection rounds when sliding.
+  int slide_rounds = 3;
+  /// A sliding vertex stays within this fraction of its shortest hex edge of where the map put it
+  /// (free sliding lets the quads grow over curved tips: measured in docs/polycut_volume.md).
+  double slide_reach = 0.3;
+  /// Where the input's normals on the two sides of a chart boundary differ by more than this, the
+  /// boundary is a crease: its hex vertices slide along it and its corners stay. Elsewhere
+  /// PolyCube edge and corner vertices slide on the surface like the others.
+  double feature_angle_deg = 30.0;
+  /// Then sweeps of a greedy search raising the minimum scaled Jacobian around the hexes below
+  /// `worst_hex_threshold` (each vertex along its allowed directions; 0 sweeps: off).
+  int worst_hex_sweeps = 20;
+  double worst_hex_threshold = 0.4;
+  /// @throws InvalidInputError naming the field.
+  void validate() const;
+};
+
+/// The input surface under the hex boundary (the surface the PolyCube was computed on).
+struct HexBoundarySupport {
+  const TriMesh& surface;
+  const Labeling& labeling;
+  const Eigen::VectorXi& chart_of_face;
+  /// Hex vertices in the quantised PolyCube (HexMeshingResult::grid_V): the label of each
+  /// boundary quad is its PolyCube normal.
+  const Eigen::MatrixX3d& grid_V;
 };
 
 struct HexSmoothingStats {
   int n_inverted_corners_before = 0;  ///< corner tets with determinant <= 0
   int n_inverted_corners_after = 0;
-  int n_free_vertices = 0;
+  int n_free_vertices = 0;     ///< interior vertices that move
+  int n_sliding_vertices = 0;  ///< boundary vertices that slide on the input
+  int n_worst_hex_moves = 0;   ///< accepted moves of the worst-hex search
 };
 
-/// Moves the vertices of `hexes` that are on no quad of `boundary_quads`, near poor hexes.
+/// Moves the vertices of `hexes` that are on no quad of `boundary_quads`, near poor hexes; the
+/// result is never worse (fewer inverted corners, or as many and a larger minimum scaled Jacobian).
 HexSmoothingStats smooth_hex_mesh(HexMesh& hexes, const QuadMatrix& boundary_quads, const HexSmoothingOptions& options = {});
+/// Also slides the boundary vertices near poor hexes on `support` (options.slide_boundary).
+HexSmoothingStats smooth_hex_mesh(HexMesh& hexes, const QuadMatrix& boundary_quads, const HexBoundarySupport& support,
+                                  const HexSmoothingOptions& options = {});
 
 }  // namespace polyskel::polycut

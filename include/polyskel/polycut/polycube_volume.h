@@ -14,11 +14,13 @@
 #include "polyskel/polycut/hex_quality.h"
 #include "polyskel/polycut/hex_smoothing.h"
 #include "polyskel/polycut/map_distortion.h"
+#include "polyskel/polycut/small_chart_absorption.h"
 #include "polyskel/polycut/surface_map.h"
 
 namespace polyskel::polycut {
 
 struct PolycubeVolumeOptions {
+  SmallChartAbsorptionOptions small_charts;
   TetMeshingOptions tet_meshing;
   PolycubePositioningOptions positioning;
   SurfaceMapOptions surface_map;
@@ -33,7 +35,8 @@ struct PolycubeVolumeOptions {
 
 struct PolycubeVolumeResult {
   TriMesh surface;           ///< the input with its chart chords split (split_chart_chords): same geometry
-  Labeling labeling;         ///< its labelling (the input's, split triangles keep their label)
+  Labeling labeling;         ///< its labelling (the input's after absorb_small_charts; split triangles keep their label)
+  SmallChartAbsorptionStats small_charts;
   int n_split_chords = 0;
   TetMesh tets;              ///< tet mesh of the input interior (surface vertices first)
   TetMesh polycube_tets;     ///< the same tets at their PolyCube positions: the volumetric map

@@ -246,12 +246,97 @@ bool set_reference(MapSimplex<D>& simplex, const Eigen::Matrix<double, D, D>& re
   return simplex.reference_inverse.allFinite();
 }
 
+namespace {
+
+/// The unknowns of vertex v in the orthonormal frame R_v (rows = directions): X_v = R_v^T y_v,
+/// the entries y_v(j) with a nonzero local mask move, the others keep their value. Wraps the
+/// energy over all three coordinates of the vertices that move.
 template <int D>
-FoldoverFreeStats optimise_foldover_free(const std::vector<MapSimplex<D>>& simplices,
-                                         const Eigen::Matrix<char, Eigen::Dynamic, 3>& free_mask, Eigen::MatrixX3d& X,
-                                         const MapEnergyOptions& options) {
-  FoldoverFreeStats stats;
-  // Simplices without a free entry cannot change: left out (they would hold eps up if inverted).
+class FramedEnergy {
+ public:
+  FramedEnergy(MapEnergy<D>& inner, const std::vector<Eigen::Matrix3d>& frames,
+               const Eigen::Matrix<char, Eigen::Dynamic, 3>& local_free_mask, const std::vector<Tether>& tethers,
+               Eigen::MatrixX3d& X)
+      : inner_(inner), frames_(frames), X_(X), tethers_(tethers) {
+    for (Eigen::Index v = 0; v < X.rows(); ++v)
+      for (int j = 0; j < 3; ++j)
+        if (local_free_mask(v, j) != 0) variables_.emplace_back(static_cast<int>(v), j);
+    // The inner energy's entries are (vertex, axis) of the moving vertices, in vertex order.
+    for (size_t i = 0; i < variables_.size(); ++i)
+      if (i == 0 || variables_[i].first != variables_[i - 1].first) vertices_.push_back(variables_[i].first);
+    reference_ = X;
+    std::vector<int> slot_of_vertex(static_cast<size_t>(X.rows()), -1);
+    for (size_t k = 0; k < vertices_.size(); ++k) slot_of_vertex[static_cast<size_t>(vertices_[k])] = static_cast<int>(k);
+    for (const Tether& t : tethers_) tether_slots_.push_back(slot_of_vertex[static_cast<size_t>(t.vertex)]);
+  }
+  [[nodiscard]] int n_free() const { return static_cast<int>(variables_.size()); }
+  [[nodiscard]] Eigen::VectorXd get() const {
+    Eigen::VectorXd y(n_free());
+    for (int i = 0; i < n_free(); ++i) {
+      const auto [v, j] = variables_[static_cast<size_t>(i)];
+      y(i) = frames_[static_cast<size_t>(v)].row(j).dot(X_.row(v));
+    }
+    return y;
+  }
+  void set(const Eigen::VectorXd& y) { inner_.set(positions(y)); }
+  [[nodiscard]] double min_det() { return inner_.min_det(); }
+  [[nodiscard]] int n_inverted() { return inner_.n_inverted(); }
+  [[nodiscard]] int n_inverted_at_last_determinants() const { return inner_.n_inverted_at_last_determinants(); }
+  [[nodiscard]] int n_evaluations() const { return inner_.n_evaluations(); }
+  double evaluate(const Eigen::VectorXd& y, double eps, Eigen::VectorXd* gradient) {
+    const Eigen::VectorXd x = positions(y);
+    Eigen::VectorXd g;
+    double energy = inner_.evaluate(x, eps, gradient != nullptr ? &g : nullptr);
+    for (size_t k = 0; k < tethers_.size(); ++k) {
+      const int slot = tether_slots_[k];
+      if (slot < 0) continue;  // the vertex does not move
+      const Eigen::Vector3d d = x.segment<3>(3 * static_cast<Eigen::Index>(slot)) - tethers_[k].anchor;
+      energy += tethers_[k].stiffness * d.squaredNorm();
+      if (gradient != nullptr) g.segment<3>(3 * static_cast<Eigen::Index>(slot)) += 2.0 * tethers_[k].stiffness * d;
+    }
+    if (gradient == nullptr) return energy;
+    gradient->resize(n_free());
+    size_t vertex = 0;
+    for (int i = 0; i < n_free(); ++i) {
+      const auto [v, j] = variables_[static_cast<size_t>(i)];
+      while (vertices_[vertex] != v) ++vertex;
+      (*gradient)(i) = frames_[static_cast<size_t>(v)].row(j).dot(g.segment<3>(3 * static_cast<Eigen::Index>(vertex)));
+    }
+    return energy;
+  }
+
+ private:
+  /// The inner unknowns (all three coordinates of each moving vertex) for local unknowns y.
+  [[nodiscard]] Eigen::VectorXd positions(const Eigen::VectorXd& y) const {
+    Eigen::VectorXd x(3 * static_cast<Eigen::Index>(vertices_.size()));
+    size_t vertex = 0;
+    Eigen::Vector3d local = Eigen::Vector3d::Zero();
+    for (size_t i = 0; i < variables_.size(); ++i) {
+      const int v = variables_[i].first;
+      if (i == 0 || v != variables_[i - 1].first) local = frames_[static_cast<size_t>(v)] * reference_.row(v).transpose();
+      local(variables_[i].second) = y(static_cast<Eigen::Index>(i));
+      if (i + 1 == variables_.size() || variables_[i + 1].first != v) {
+        x.segment<3>(3 * static_cast<Eigen::Index>(vertex++)) = frames_[static_cast<size_t>(v)].transpose() * local;
+      }
+    }
+    return x;
+  }
+
+  MapEnergy<D>& inner_;
+  const std::vector<Eigen::Matrix3d>& frames_;
+  Eigen::MatrixX3d& X_;
+  Eigen::MatrixX3d reference_;  // the fixed local coordinates are read from here
+  std::vector<std::pair<int, int>> variables_;  // (vertex, frame row)
+  std::vector<int> vertices_;                   // moving vertices, increasing
+  const std::vector<Tether>& tethers_;
+  std::vector<int> tether_slots_;  // per tether, its vertex's place in vertices_ (-1: fixed)
+};
+
+/// Simplices with at least one entry that moves (the others cannot change and would hold eps up
+/// if inverted).
+template <int D>
+std::vector<MapSimplex<D>> movable_simplices(const std::vector<MapSimplex<D>>& simplices,
+                                             const Eigen::Matrix<char, Eigen::Dynamic, 3>& free_mask) {
   std::vector<MapSimplex<D>> movable;
   movable.reserve(simplices.size());
   for (const MapSimplex<D>& s : simplices) {
@@ -260,8 +345,13 @@ FoldoverFreeStats optimise_foldover_free(const std::vector<MapSimplex<D>>& simpl
       for (int a : s.axes) has_free = has_free || free_mask(v, a) != 0;
     if (has_free) movable.push_back(s);
   }
-  if (movable.empty()) return stats;
-  MapEnergy<D> energy(movable, free_mask, X, options.theta);
+  return movable;
+}
+
+template <int D, class Energy>
+FoldoverFreeStats minimise_foldover_free(Energy& energy, const std::vector<MapSimplex<D>>& movable, Eigen::MatrixX3d& X,
+                                         const MapEnergyOptions& options) {
+  FoldoverFreeStats stats;
   double min_det = energy.min_det();
   stats.n_inverted_before = energy.n_inverted();
   Eigen::VectorXd x = energy.get();
@@ -277,7 +367,6 @@ FoldoverFreeStats optimise_foldover_free(const std::vector<MapSimplex<D>>& simpl
   for (const MapSimplex<D>& s : movable) mean_edge += (X.row(s.vertices[1]) - X.row(s.vertices[0])).norm();
   mean_edge /= static_cast<double>(movable.size());
   const double step0 = 1e-2 * mean_edge;
-
   double eps = std::sqrt(1e-12 + 0.04 * std::pow(std::min(min_det, 0.0), 2));
   double previous = energy.evaluate(x, eps, nullptr);
   int untangled_iterations = 0, fewest_inverted = stats.n_inverted_before, stalled = 0;
@@ -310,6 +399,33 @@ FoldoverFreeStats optimise_foldover_free(const std::vector<MapSimplex<D>>& simpl
   energy.set(x);
   stats.n_evaluations = energy.n_evaluations();
   return stats;
+}
+
+}  // namespace
+
+template <int D>
+FoldoverFreeStats optimise_foldover_free(const std::vector<MapSimplex<D>>& simplices,
+                                         const Eigen::Matrix<char, Eigen::Dynamic, 3>& free_mask, Eigen::MatrixX3d& X,
+                                         const MapEnergyOptions& options) {
+  const std::vector<MapSimplex<D>> movable = movable_simplices(simplices, free_mask);
+  if (movable.empty()) return {};
+  MapEnergy<D> energy(movable, free_mask, X, options.theta);
+  return minimise_foldover_free<D>(energy, movable, X, options);
+}
+
+FoldoverFreeStats optimise_foldover_free_in_frames(const std::vector<MapSimplex<3>>& simplices,
+                                                   const std::vector<Eigen::Matrix3d>& frames,
+                                                   const Eigen::Matrix<char, Eigen::Dynamic, 3>& local_free_mask,
+                                                   const std::vector<Tether>& tethers, Eigen::MatrixX3d& X,
+                                                   const MapEnergyOptions& options) {
+  Eigen::Matrix<char, Eigen::Dynamic, 3> moving = Eigen::Matrix<char, Eigen::Dynamic, 3>::Zero(X.rows(), 3);
+  for (Eigen::Index v = 0; v < X.rows(); ++v)
+    if (local_free_mask.row(v).any()) moving.row(v).setOnes();
+  const std::vector<MapSimplex<3>> movable = movable_simplices(simplices, moving);
+  if (movable.empty()) return {};
+  MapEnergy<3> inner(movable, moving, X, options.theta);
+  FramedEnergy<3> energy(inner, frames, local_free_mask, tethers, X);
+  return minimise_foldover_free<3>(energy, movable, X, options);
 }
 
 template bool set_reference<2>(MapSimplex<2>&, const Eigen::Matrix<double, 2, 2>&);

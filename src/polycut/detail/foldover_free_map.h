@@ -61,4 +61,22 @@ FoldoverFreeStats optimise_foldover_free(const std::vector<MapSimplex<D>>& simpl
                                          const Eigen::Matrix<char, Eigen::Dynamic, 3>& free_mask, Eigen::MatrixX3d& X,
                                          const MapEnergyOptions& options);
 
+/// A quadratic pull of vertex `vertex` towards `anchor`: stiffness * |x - anchor|^2 is added to
+/// the energy (keeps sliding vertices near where they started unless the simplices need them).
+struct Tether {
+  int vertex = -1;
+  Eigen::Vector3d anchor = Eigen::Vector3d::Zero();
+  double stiffness = 0.0;
+};
+
+/// As optimise_foldover_free (3D), with the unknowns of vertex v in the orthonormal frame
+/// frames[v] (rows = directions): local_free_mask(v, j) lets X.row(v) move along frames[v].row(j),
+/// the other directions keep their value (a vertex sliding in a tangent plane or along a line);
+/// plus the tethers' terms.
+FoldoverFreeStats optimise_foldover_free_in_frames(const std::vector<MapSimplex<3>>& simplices,
+                                                   const std::vector<Eigen::Matrix3d>& frames,
+                                                   const Eigen::Matrix<char, Eigen::Dynamic, 3>& local_free_mask,
+                                                   const std::vector<Tether>& tethers, Eigen::MatrixX3d& X,
+                                                   const MapEnergyOptions& options);
+
 }  // namespace polyskel::polycut::detail

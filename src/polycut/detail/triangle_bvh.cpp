@@ -69,6 +69,13 @@ int TriangleBvh::build(int first, int count) {
 
 double TriangleBvh::distance(const Vec3& p) const {
   if (nodes_.empty()) return std::numeric_limits<double>::infinity();
+  return closest(p).distance;
+}
+
+TriangleBvh::ClosestPoint TriangleBvh::closest(const Vec3& p) const {
+  ClosestPoint result;
+  result.distance = std::numeric_limits<double>::infinity();
+  if (nodes_.empty()) return result;
   auto box_distance2 = [&](const Node& n) {
     const Vec3 d = (n.lo - p).cwiseMax(p - n.hi).cwiseMax(0.0);
     return d.squaredNorm();
@@ -84,7 +91,12 @@ double TriangleBvh::distance(const Vec3& p) const {
         const int f = order_[static_cast<size_t>(k)];
         const Vec3 q = closest_point_on_triangle(p, V_.row(F_(f, 0)).transpose(), V_.row(F_(f, 1)).transpose(),
                                                  V_.row(F_(f, 2)).transpose());
-        best2 = std::min(best2, (q - p).squaredNorm());
+        const double d2 = (q - p).squaredNorm();
+        if (d2 < best2) {
+          best2 = d2;
+          result.point = q;
+          result.face = f;
+        }
       }
       continue;
     }
@@ -99,7 +111,8 @@ double TriangleBvh::distance(const Vec3& p) const {
       stack.push_back(node.right);
     }
   }
-  return std::sqrt(best2);
+  result.distance = std::sqrt(best2);
+  return result;
 }
 
 }  // namespace polyskel::polycut::detail

@@ -3,7 +3,8 @@
 /// @file
 /// Closest point on a triangle soup: an axis-aligned bounding-box tree (median split) and the
 /// exact point-triangle distance of C. Ericson, "Real-Time Collision Detection", 2005, §5.1.5.
-/// Private to src/polycut (Hausdorff distance of the hex boundary to the input).
+/// Private to src/polycut (Hausdorff distance of the hex boundary to the input, projection of the
+/// sliding hex boundary vertices).
 
 #include <vector>
 
@@ -21,6 +22,14 @@ class TriangleBvh {
   TriangleBvh(const Eigen::MatrixX3d& V, const Eigen::MatrixX3i& F);
   /// Distance from p to the nearest triangle (exact, branch and bound).
   [[nodiscard]] double distance(const Vec3& p) const;
+
+  struct ClosestPoint {
+    Vec3 point = Vec3::Zero();
+    int face = -1;  ///< row of F; -1 when the soup is empty
+    double distance = 0.0;
+  };
+  /// The nearest point of the soup to p (ties: the first triangle met).
+  [[nodiscard]] ClosestPoint closest(const Vec3& p) const;
 
  private:
   struct Node {
