@@ -275,6 +275,9 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
                       "before the PolyCube, charts of at most this many triangles take a neighbour's label "
                       "when the labelling stays valid (0: never)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  command->add_option("--hex-slide-reach", a->volume.hex_smoothing.slide_reach,
+                      "how far a hex boundary vertex may slide on the input, x its shortest hex edge")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   command->add_flag("!--no-hex-sliding", a->volume.hex_smoothing.slide_boundary,
                     "keep the hex boundary vertices where the map puts them (no sliding on the input)");
   command->add_flag("!--no-refine", a->options.refine_when_needed, "never refine a mesh too coarse to label");

@@ -139,7 +139,9 @@ TEST(HexSmoothing, boundary_vertices_slide_on_the_input_and_creases_keep_their_v
         on_planes_after += std::abs(mesh.V(v, a)) <= 1e-9 || std::abs(mesh.V(v, a) - n) <= 1e-9 ? 1 : 0;
       }
       EXPECT_GE(on_planes_after, on_planes_before);
-      if (on_planes_before == 3) EXPECT_TRUE(mesh.V.row(v) == before.V.row(v));
+      if (on_planes_before == 3) {
+        EXPECT_TRUE(mesh.V.row(v) == before.V.row(v));
+      }
     }
   EXPECT_FALSE(mesh.V.row(face_vertex) == before.V.row(face_vertex));
   EXPECT_FALSE(mesh.V.row(edge_vertex) == before.V.row(edge_vertex));
