@@ -123,6 +123,10 @@ void register_skeleton(CLI::App& app, const GlobalOptions& /*global*/) {
   command->add_option("--smoothing", o->naive.smoothing.iterations, "Laplacian smoothing sweeps (§5.1.4)")
       ->check(CLI::Range(0, 100000))
       ->capture_default_str();
+  command->add_option("--silhouette-smoothing", o->naive.silhouette_smoothing,
+                      "meshes: smooth each silhouette's boundary, sigma in voxels (0: off)")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
   command->add_flag("!--no-solid", o->naive.carve_solid, "use the visual hull only (thesis), not the mesh's solid");
   command->add_flag("!--no-loops", o->naive.recover_loops, "skip loop recovery (§5.1.4): output a forest");
   command->add_option("--balls", o->balls, "also write the maximal balls of the nodes as a mesh (Fig. 5.15)");

@@ -205,6 +205,22 @@ int fill_small_holes(MaskImage& mask, std::int64_t max_area) {
   return filled;
 }
 
+MaskImage smooth_mask(const MaskImage& mask, double sigma_px) {
+  if (!(sigma_px > 0.0) || mask.empty()) return mask;
+  const int pad = static_cast<int>(std::ceil(3.0 * sigma_px)) + 1;  // the kernel's support: no border effect
+  cv::Mat padded(mask.height + 2 * pad, mask.width + 2 * pad, CV_32F, cv::Scalar(0));
+  cv::Mat view(mask.height, mask.width, CV_8U, const_cast<std::uint8_t*>(mask.pixels.data()));
+  view.convertTo(padded(cv::Rect(pad, pad, mask.width, mask.height)), CV_32F);
+  cv::Mat blurred;
+  cv::GaussianBlur(padded, blurred, cv::Size(2 * pad - 1, 2 * pad - 1), sigma_px, sigma_px, cv::BORDER_CONSTANT);
+  MaskImage out(mask.width, mask.height, 0);
+  for (int y = 0; y < mask.height; ++y) {
+    const float* row = blurred.ptr<float>(y + pad) + pad;
+    for (int x = 0; x < mask.width; ++x) out(x, y) = row[x] > 0.5f ? 1 : 0;
+  }
+  return out;
+}
+
 std::vector<Contour> find_contours(const MaskImage& mask) {
   if (mask.empty()) return {};
   cv::Mat padded(mask.height + 2, mask.width + 2, CV_8U, cv::Scalar(0));

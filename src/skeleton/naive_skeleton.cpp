@@ -37,6 +37,8 @@ void NaiveSkeletonOptions::validate() const {
   if (mesh_closing_px < 0 || mesh_closing_px > 64) fail(fmt::format("mesh_closing_px must be in [0, 64] (got {})", mesh_closing_px));
   if (min_views < 1 || min_views > 1000) fail(fmt::format("min_views must be in [1, 1000] (got {})", min_views));
   if (!(zone_scale > 0.0 && zone_scale <= 10.0)) fail(fmt::format("zone_scale must be in (0, 10] (got {})", zone_scale));
+  if (!(silhouette_smoothing >= 0.0 && silhouette_smoothing <= 10.0))
+    fail(fmt::format("silhouette_smoothing must be in [0, 10] (got {})", silhouette_smoothing));
   if (!(hole_scale >= 0.0 && hole_scale <= 100.0)) fail(fmt::format("hole_scale must be in [0, 100] (got {})", hole_scale));
   if (!(min_component_fraction >= 0.0 && min_component_fraction <= 1.0))
     fail(fmt::format("min_component_fraction must be in [0, 1] (got {})", min_component_fraction));
@@ -276,6 +278,7 @@ class PartSkeletonizer {
     double gap_px = 0.0;  // the scale below which a hole is sampling, not shape
     if (!points_) {
       mask = render::close_mask(render::render_silhouette(local_, camera, closed_oriented_), o_.mesh_closing_px);
+      mask = smooth_mask(mask, o_.silhouette_smoothing * scales_.voxel_size / camera.pixel_size);
     } else {
       // Each point splatted with a disc that follows its local spacing, then the closing of
       // §5.1.5 with the typical spacing.

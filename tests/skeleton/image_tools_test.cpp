@@ -117,5 +117,24 @@ TEST(FillSmallHoles, fills_pinholes_keeps_large_holes_and_the_outside) {
   EXPECT_EQ(none.pixels, m.pixels);
 }
 
+
+TEST(SmoothMask, removes_one_pixel_spikes_and_keeps_the_body) {
+  // A 40 x 40 square with 1-pixel-wide spikes, 4 pixels long, every 5 pixels along its top.
+  MaskImage m(64, 64, 0);
+  for (int y = 12; y < 52; ++y)
+    for (int x = 12; x < 52; ++x) m(x, y) = 1;
+  for (int x = 14; x < 50; x += 5)
+    for (int y = 8; y < 12; ++y) m(x, y) = 1;
+  const MaskImage s = smooth_mask(m, 1.5);
+  for (int x = 14; x < 50; x += 5) EXPECT_EQ(s(x, 9), 0);  // spikes gone
+  for (int y = 14; y < 50; ++y)
+    for (int x = 14; x < 50; ++x) EXPECT_EQ(s(x, y), 1);  // interior kept
+  EXPECT_EQ(s(32, 12), 1);                                // straight sides stay in place
+  EXPECT_EQ(s(32, 11), 0);
+  EXPECT_EQ(s(12, 32), 1);
+  EXPECT_EQ(s(11, 32), 0);
+  EXPECT_EQ(smooth_mask(m, 0.0).pixels, m.pixels);
+}
+
 }  // namespace
 }  // namespace polyskel::skeleton

@@ -61,6 +61,11 @@ render::MaskImage medial_axis(const render::MaskImage& mask, const DistanceField
 /// of medial axis and a tunnel in the visual hull that the shape does not have.
 int fill_small_holes(render::MaskImage& mask, std::int64_t max_area);
 
+/// The mask's boundary smoothed at scale `sigma_px`: Gaussian blur of the 0/1 image, threshold at
+/// 1/2. Removes protrusions and dents narrower than about a sigma and rounds corners within it;
+/// straight or gently curved boundaries stay in place. sigma_px <= 0 returns the mask.
+render::MaskImage smooth_mask(const render::MaskImage& mask, double sigma_px);
+
 /// A closed boundary curve of the mask (pixel centres, in order).
 struct Contour {
   std::vector<Eigen::Vector2d> points;  ///< (x + 0.5, y + 0.5) of boundary pixels

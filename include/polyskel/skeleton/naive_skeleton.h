@@ -83,6 +83,12 @@ struct NaiveSkeletonOptions {
   /// or sliver triangles that miss every pixel centre (0: off). Not in the thesis (a GPU
   /// rasterizer has the same sampling; its noise tests had no such holes).
   int mesh_closing_px = 0;
+  /// Meshes: each silhouette's boundary is smoothed (smooth_mask: Gaussian blur, threshold 1/2)
+  /// with sigma = silhouette_smoothing voxels of the voting grid before its medial axis (0: off).
+  /// Not in the thesis. Detail narrower than a voxel cannot be told apart by the grid, but on a
+  /// noisy surface (Table 5.1) it gives every silhouette a fringe of spikes whose medial spurs
+  /// vote consistently near the hull surface.
+  double silhouette_smoothing = 0.0;
   /// Point clouds: holes of a silhouette narrower than hole_scale sample spacings (diameter
   /// 2 * hole_scale) are gaps between samples and are filled. Holes narrower than a voxel are
   /// filled on every silhouette. Not in the thesis (its closing alone; §5.1.5 notes that the
