@@ -347,7 +347,10 @@ HexSmoothingStats smooth(HexMesh& hexes, const QuadMatrix& boundary_quads, const
     for (const Slider& s : sliders)
       V.row(s.vertex) = projection->project(V.row(s.vertex).transpose(), s.chart, s.second_chart).point.transpose();
     MeshState state = measure(hexes, V);
-    if (state.better_than(best)) best = std::move(state);
+    // A round that does not improve ends the rounds: where inverted corners cannot be untangled
+    // each further round would run to the stall criterion again.
+    if (!state.better_than(best)) break;
+    best = std::move(state);
   }
   hexes.V = best.V;  // never worse than the input: `best` starts there
   if (options.worst_hex_sweeps > 0) {
