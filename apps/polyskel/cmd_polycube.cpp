@@ -71,6 +71,7 @@ nlohmann::json parameters_json(const PolycubeArguments& a) {
           {"strategy", a.strategy},
           {"max_iterations", o.hill_climbing.max_iterations},
           {"max_seconds", o.hill_climbing.max_seconds},
+          {"full_thaw_every_stalls", o.hill_climbing.full_thaw_every_stalls},
           {"refine_when_needed", o.refine_when_needed}};
 }
 

@@ -119,7 +119,11 @@ class HillClimber {
           solved = 0;
           break;
         }
-        result.n_thawed_charts += thaw_near_turning_points(best);
+        // Every third stall releases every frozen chart: a search pinned by its own frozen
+        // charts is often solved in a few dozen iterations from a fresh start (bimba: 1
+        // turning point left after 600 iterations, solved in 42 restarted from there).
+        ++n_stalls_;
+        result.n_thawed_charts += n_stalls_ % options_.full_thaw_every_stalls == 0 ? thaw_all() : thaw_near_turning_points(best);
         result.n_dissolved_charts += dissolve_charts_at_turning_points(best);
         for (auto& branch : branches) {
           branch = best;
@@ -340,6 +344,15 @@ class HillClimber {
   /// Beyond the thesis: when the search stalls, the turning points left often lie on the
   /// boundary of a chart frozen earlier whose neighbour changed since. Thaws the frozen charts
   /// within twice the bias radius of the turning points of `branch`; returns how many.
+  /// Releases every frozen chart; returns how many.
+  int thaw_all() {
+    const int thawed = static_cast<int>(frozen_charts_.size());
+    frozen_charts_.clear();
+    std::fill(frozen_.begin(), frozen_.end(), 0);
+    std::fill(allowed_.begin(), allowed_.end(), kAllLabels);
+    return thawed;
+  }
+
   int thaw_near_turning_points(const Branch& branch) {
     std::vector<char> near_tp(static_cast<size_t>(mesh_.n_faces()), 0);
     std::vector<int> near;
@@ -486,6 +499,7 @@ class HillClimber {
   std::vector<std::uint8_t> frozen_;
   int previous_charts_ = 0;
   std::vector<FrozenChart> frozen_charts_;
+  int n_stalls_ = 0;  ///< stalls of the auto strategy so far
   std::optional<Branch> best_seen_;
   BoundaryStraighteningOptions step_straightening_;
 };

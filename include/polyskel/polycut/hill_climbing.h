@@ -44,6 +44,9 @@ struct HillClimbingOptions {
   /// auto: iterations without progress before thawing the frozen charts around the turning
   /// points left and restarting every branch from the best one (beyond the thesis).
   int stall_iterations = 30;
+  /// Beyond the thesis: every this many stalls (auto strategy), all frozen charts are released
+  /// instead of those near the turning points left.
+  int full_thaw_every_stalls = 3;
   /// Beyond the thesis: the accumulated bias of a face is clamped to [-max_bias, max_bias],
   /// the range of the fidelity term itself, so that a turning point that resists does not
   /// end up drowning the compactness term (which would shatter the region into slivers).
