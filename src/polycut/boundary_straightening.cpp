@@ -359,9 +359,11 @@ class Straightener {
   const TriMesh& mesh_;
   const geometry::MeshAdjacency& adjacency_;
   const PolycubeEnergy& problem_;
-  const std::vector<std::uint8_t>& allowed_;
-  const TurningPointOptions& turning_points_;
-  const BoundaryStraighteningOptions& options_;
+  // Copies, not references: a temporary passed in (an empty mask, options built on the spot)
+  // would otherwise dangle.
+  const std::vector<std::uint8_t> allowed_;
+  const TurningPointOptions turning_points_;
+  const BoundaryStraighteningOptions options_;
   double mean_edge_length_;
   Eigen::MatrixX3d centroids_;
   Eigen::MatrixX3d normals_;        // remove_small_charts only
@@ -386,8 +388,7 @@ int remove_small_charts(const TriMesh& mesh, const geometry::MeshAdjacency& adja
   BoundaryStraighteningOptions recut_options;
   recut_options.radii_in_edges = options.radii_in_edges;
   recut_options.compactness_factors = options.compactness_factors;
-  const std::vector<std::uint8_t> no_constraint;  // the straightener keeps a reference
-  Straightener straightener(mesh, adjacency, problem, no_constraint, turning_points, recut_options);
+  Straightener straightener(mesh, adjacency, problem, {}, turning_points, recut_options);
   const double max_area = options.max_area_fraction * geometry::face_areas(mesh).sum();
   return straightener.remove_small_charts(labels, options.max_faces, max_area,
                                           options.max_feature_angle_deg * std::numbers::pi / 180.0);
@@ -395,9 +396,7 @@ int remove_small_charts(const TriMesh& mesh, const geometry::MeshAdjacency& adja
 
 int polish_boundaries(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency, const PolycubeEnergy& problem,
                       Labeling& labels, double radius_in_edges, const TurningPointOptions& turning_points) {
-  const BoundaryStraighteningOptions recut_options;
-  const std::vector<std::uint8_t> no_constraint;  // the straightener keeps a reference
-  Straightener straightener(mesh, adjacency, problem, no_constraint, turning_points, recut_options);
+  Straightener straightener(mesh, adjacency, problem, {}, turning_points, {});
   return straightener.polish_boundaries(labels, radius_in_edges);
 }
 

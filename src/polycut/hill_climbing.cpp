@@ -348,9 +348,15 @@ class HillClimber {
   int thaw_all() {
     const int thawed = static_cast<int>(frozen_charts_.size());
     frozen_charts_.clear();
+    reimpose_frozen_charts();
+    return thawed;
+  }
+
+  /// Rebuilds the face masks from the charts still frozen.
+  void reimpose_frozen_charts() {
     std::fill(frozen_.begin(), frozen_.end(), 0);
     std::fill(allowed_.begin(), allowed_.end(), kAllLabels);
-    return thawed;
+    for (const auto& chart : frozen_charts_) apply_frozen_chart(chart);
   }
 
   int thaw_near_turning_points(const Branch& branch) {
@@ -369,9 +375,7 @@ class HillClimber {
     }
     const int thawed = static_cast<int>(frozen_charts_.size() - kept.size());
     frozen_charts_ = std::move(kept);
-    std::fill(frozen_.begin(), frozen_.end(), 0);
-    std::fill(allowed_.begin(), allowed_.end(), kAllLabels);
-    for (const auto& chart : frozen_charts_) apply_frozen_chart(chart);
+    reimpose_frozen_charts();
     return thawed;
   }
 

@@ -47,6 +47,12 @@ PoseRegistrationOptions consensus_options() {
   return options;
 }
 
+PoseRegistrationResult register_with_threads(const TriMesh& source, const TriMesh& target,
+                                             const PoseRegistrationOptions& options, int threads) {
+  ThreadLimit limit(threads);
+  return register_poses(source, target, options);
+}
+
 class PoseRegistrationTest : public ::testing::Test {
  protected:
   void SetUp() override { set_log_level(spdlog::level::warn); }
@@ -141,15 +147,8 @@ TEST_F(PoseRegistrationTest, articulated_flat_shape_needs_consensus_or_trimming)
 TEST_F(PoseRegistrationTest, trimmed_fit_stays_in_the_roi_and_is_deterministic) {
   const ArticulatedCase c = voxel_star_case();
   const TriMesh target = test::bend(c.mesh, c.joints);
-  PoseRegistrationResult one, two;
-  {
-    ThreadLimit limit(1);
-    one = register_poses(c.mesh, target, trimmed_options());
-  }
-  {
-    ThreadLimit limit(2);
-    two = register_poses(c.mesh, target, trimmed_options());
-  }
+  const PoseRegistrationResult one = register_with_threads(c.mesh, target, trimmed_options(), 1);
+  const PoseRegistrationResult two = register_with_threads(c.mesh, target, trimmed_options(), 2);
   EXPECT_EQ(one.motion.matrix(), two.motion.matrix());
   EXPECT_EQ(one.roi, two.roi);
   // The kept set is a subset of the curvature ROI, about half of its area.
@@ -206,15 +205,8 @@ TEST_F(PoseRegistrationTest, mismatched_connectivity_names_the_first_difference)
 TEST_F(PoseRegistrationTest, same_result_with_one_and_two_threads) {
   const ArticulatedCase c = tube_case(true);
   const TriMesh target = test::bend(c.mesh, c.joints);
-  PoseRegistrationResult one, two;
-  {
-    ThreadLimit limit(1);
-    one = register_poses(c.mesh, target, consensus_options());
-  }
-  {
-    ThreadLimit limit(2);
-    two = register_poses(c.mesh, target, consensus_options());
-  }
+  const PoseRegistrationResult one = register_with_threads(c.mesh, target, consensus_options(), 1);
+  const PoseRegistrationResult two = register_with_threads(c.mesh, target, consensus_options(), 2);
   EXPECT_EQ(one.motion.matrix(), two.motion.matrix());
   EXPECT_EQ(one.roi, two.roi);
 }
