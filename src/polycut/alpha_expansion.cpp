@@ -19,6 +19,7 @@ double LabelingEnergy::pair_cost(size_t pair, int label_p, int label_q) const {
 }
 
 double LabelingEnergy::evaluate(const Eigen::VectorXi& labels) const {
+  POLYSKEL_CHECK(!is_subproblem(), "the energy of a sub-problem is not defined on its own");
   double total = 0.0;
   for (int p = 0; p < n_nodes(); ++p) total += unary(p, labels(p));
   for (size_t i = 0; i < pairs->size(); ++i)
@@ -34,11 +35,15 @@ class ExpansionSolver {
  public:
   ExpansionSolver(const LabelingEnergy& energy, std::span<const std::uint8_t> active)
       : energy_(energy),
-        incidence_storage_(energy.incidence ? energy.incidence : build_pair_incidence(*energy.pairs, energy.n_nodes())),
+        incidence_storage_(energy.incidence ? energy.incidence
+                                             : build_pair_incidence(*energy.pairs, *energy.pair_weights, energy.n_nodes())),
         incidence_(*incidence_storage_),
         node_of_(static_cast<size_t>(energy.n_nodes()), -1) {
-    for (int p = 0; p < energy.n_nodes(); ++p)
-      if (active.empty() || active[static_cast<size_t>(p)]) free_nodes_.push_back(p);
+    if (energy.is_subproblem())
+      free_nodes_ = energy.free_nodes;
+    else
+      for (int p = 0; p < energy.n_nodes(); ++p)
+        if (active.empty() || active[static_cast<size_t>(p)]) free_nodes_.push_back(p);
   }
 
   /// Counts, for every free node, the labels of its pair neighbours in `labels` (the
@@ -61,7 +66,7 @@ class ExpansionSolver {
     for (size_t i = 0; i < free_nodes_.size(); ++i) {
       const int p = free_nodes_[i];
       if (labels(p) == alpha || labels(p) == anti_alpha) continue;
-      if (energy_.unary(p, alpha) >= LabelingEnergy::kHardCost) continue;
+      if (unary(i, alpha) >= LabelingEnergy::kHardCost) continue;
       if (neighbour_labels_[i][static_cast<size_t>(anti_alpha)] > 0) continue;  // would touch -alpha
       movable_.push_back(p);
     }
@@ -73,24 +78,23 @@ class ExpansionSolver {
     for (size_t i = 0; i < movable_.size(); ++i) {
       const int p = movable_[i];
       // x_p = 1 (sink side) means "switch to alpha": the source edge is cut and paid.
-      const double switch_cost = energy_.unary(p, alpha), keep_cost = energy_.unary(p, labels(p));
+      const auto free_index = static_cast<size_t>(free_index_[static_cast<size_t>(p)]);
+      const double switch_cost = unary(free_index, alpha), keep_cost = unary(free_index, labels(p));
       const double shift = std::min(switch_cost, keep_cost);  // biased costs may be negative
       graph.add_tweights(static_cast<int>(i), switch_cost - shift, keep_cost - shift);
     }
     for (int p : movable_) {
       const int node_p = node_of_[static_cast<size_t>(p)];
       for (int k = incidence_.offsets[static_cast<size_t>(p)]; k < incidence_.offsets[static_cast<size_t>(p) + 1]; ++k) {
-        const auto pair = static_cast<size_t>(incidence_.pair_index[static_cast<size_t>(k)]);
         const int q = incidence_.neighbour[static_cast<size_t>(k)];
         const int node_q = node_of_[static_cast<size_t>(q)];
         if (node_q >= 0 && q < p) continue;  // a pair of two movable nodes is added once
         if (node_q < 0) {
           // q keeps its label: the pair is a unary term on p.
-          add_unary(graph, node_p, energy_.pair_cost(pair, alpha, labels(q)) -
-                                       energy_.pair_cost(pair, labels(p), labels(q)));
+          add_unary(graph, node_p, pair_cost(k, alpha, labels(q)) - pair_cost(k, labels(p), labels(q)));
           continue;
         }
-        add_pairwise(graph, pair, p, q, node_p, node_q, alpha, labels);
+        add_pairwise(graph, incidence_.weight[static_cast<size_t>(k)], p, q, node_p, node_q, alpha, labels);
       }
     }
     graph.maxflow();
@@ -112,14 +116,14 @@ class ExpansionSolver {
     for (int p : changed) node_of_[static_cast<size_t>(p)] = 0;  // mark as changed
     double delta = 0.0;
     for (int p : changed) {
-      delta += energy_.unary(p, alpha) - energy_.unary(p, labels(p));
+      const auto free_index = static_cast<size_t>(free_index_[static_cast<size_t>(p)]);
+      delta += unary(free_index, alpha) - unary(free_index, labels(p));
       for (int k = incidence_.offsets[static_cast<size_t>(p)]; k < incidence_.offsets[static_cast<size_t>(p) + 1]; ++k) {
-        const auto pair = static_cast<size_t>(incidence_.pair_index[static_cast<size_t>(k)]);
         const int q = incidence_.neighbour[static_cast<size_t>(k)];
         const bool q_changed = node_of_[static_cast<size_t>(q)] == 0;
         if (q_changed && q < p) continue;
         const int lq_after = q_changed ? alpha : labels(q);
-        delta += energy_.pair_cost(pair, alpha, lq_after) - energy_.pair_cost(pair, labels(p), labels(q));
+        delta += pair_cost(k, alpha, lq_after) - pair_cost(k, labels(p), labels(q));
       }
     }
     for (int p : changed) node_of_[static_cast<size_t>(p)] = -1;
@@ -128,6 +132,18 @@ class ExpansionSolver {
   }
 
  private:
+  /// The unary cost of the i-th free node.
+  [[nodiscard]] double unary(size_t i, int label) const {
+    return energy_.unary(energy_.is_subproblem() ? static_cast<Eigen::Index>(i) : free_nodes_[i], label);
+  }
+
+  /// LabelingEnergy::pair_cost of the pair at incidence slot k.
+  [[nodiscard]] double pair_cost(int k, int label_p, int label_q) const {
+    if (label_p == label_q) return 0.0;
+    if (are_opposite(label_p, label_q)) return LabelingEnergy::kHardCost;
+    return incidence_.weight[static_cast<size_t>(k)];
+  }
+
   /// labels(p) = label, keeping the neighbour label counts of p's free neighbours.
   void relabel(int p, int label, Eigen::VectorXi& labels) {
     const auto before = static_cast<size_t>(labels(p));
@@ -144,9 +160,8 @@ class ExpansionSolver {
   /// node (see expand), so switching never violates the opposite-label rule and only the
   /// Potts part remains, submodular for any current labelling [BVZ01]:
   /// E = e00 + (e10 - e00) x_p + (e11 - e10) x_q + (e01 + e10 - e00 - e11) (1 - x_p) x_q.
-  void add_pairwise(Graph& graph, size_t pair, int p, int q, int node_p, int node_q, int alpha,
+  void add_pairwise(Graph& graph, double w, int p, int q, int node_p, int node_q, int alpha,
                     const Eigen::VectorXi& labels) const {
-    const double w = (*energy_.pair_weights)[pair];
     const int lp = labels(p), lq = labels(q);
     // Keeping an opposite pair (an infeasible start) costs K; either switch removes it.
     const double e00 = are_opposite(lp, lq) ? LabelingEnergy::kHardCost : (lp != lq ? w : 0.0);
@@ -178,20 +193,24 @@ class ExpansionSolver {
 
 }  // namespace
 
-std::shared_ptr<const PairIncidence> build_pair_incidence(const LabelingEnergy::Pairs& pairs, int n_nodes) {
+std::shared_ptr<const PairIncidence> build_pair_incidence(const LabelingEnergy::Pairs& pairs,
+                                                          const std::vector<double>& weights, int n_nodes) {
+  POLYSKEL_CHECK(weights.size() == pairs.size(), "one weight per pair expected");
   auto result = std::make_shared<PairIncidence>();
-  auto& [offsets, index, neighbour] = *result;
+  auto& [offsets, index, neighbour, weight] = *result;
   offsets.assign(static_cast<size_t>(n_nodes) + 1, 0);
   for (const auto& pq : pairs) ++offsets[static_cast<size_t>(pq[0]) + 1], ++offsets[static_cast<size_t>(pq[1]) + 1];
   for (int i = 0; i < n_nodes; ++i) offsets[static_cast<size_t>(i) + 1] += offsets[static_cast<size_t>(i)];
   index.resize(static_cast<size_t>(offsets.back()));
   neighbour.resize(index.size());
+  weight.resize(index.size());
   std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
   for (size_t i = 0; i < pairs.size(); ++i)
     for (int side = 0; side < 2; ++side) {
       const auto slot = static_cast<size_t>(cursor[static_cast<size_t>(pairs[i][side])]++);
       index[slot] = static_cast<int>(i);
       neighbour[slot] = pairs[i][1 - side];
+      weight[slot] = weights[i];
     }
   return result;
 }
@@ -201,6 +220,9 @@ AlphaExpansionStats minimize_by_alpha_expansion(const LabelingEnergy& energy,
                                                 std::span<const std::uint8_t> active,
                                                 const AlphaExpansionOptions& options) {
   POLYSKEL_CHECK(labels.size() == energy.n_nodes(), "labelling size mismatch");
+  POLYSKEL_CHECK(!energy.is_subproblem() || (active.empty() && energy.unary.rows() ==
+                                                                   static_cast<Eigen::Index>(energy.free_nodes.size())),
+                 "a sub-problem has one unary row per free node and no active mask");
   POLYSKEL_CHECK(energy.pairs && energy.pair_weights && energy.pairs->size() == energy.pair_weights->size(),
                  "pair weights size mismatch");
   AlphaExpansionStats stats;

@@ -189,52 +189,23 @@ class Straightener {
       if (chart < 0) break;
       const auto& faces = state.analysis.chart_faces[static_cast<size_t>(chart)];
       for (int f : faces) tried[static_cast<size_t>(f)] = 1;
-      const int label = state.analysis.chart_label[static_cast<size_t>(chart)];
-      const auto bit = static_cast<std::uint8_t>(1u << label);
-      std::vector<int> seeds;
-      for (int f : faces)
-        for (int k = 0; k < 3; ++k) seeds.push_back(mesh_.F(f, k));
-      // Growing rings around the chart, re-cut among the labels found there with the chart's
-      // own label barred on it: a chart squeezed between opposite labels only goes when its
-      // neighbours can rearrange too.
-      bool gone = false;
-      for (double radius : options_.radii_in_edges) {
-        const auto region = region_near(seeds, radius * mean_edge_length_, [](int) { return true; });
-        std::uint8_t region_labels = 0;
-        for (int f : region) region_labels |= static_cast<std::uint8_t>(1u << labels(f));
-        for (double factor : options_.compactness_factors) {
-          Labeling candidate = labels;
-          // The chart's label is barred wherever another chart of that label does not already
-          // hold the face, so the chart cannot just move next door.
-          recut(candidate, region, region_labels, factor, [&](int f) {
-            const int owner = state.analysis.chart_of_face(f);
-            return owner == chart || labels(f) != label ? bit : std::uint8_t{0};
-          });
-          if (candidate == labels) continue;
-          LabelingState next(mesh_, adjacency_, candidate, turning_points_);
-          if (next.analysis.valid() && state.turning_points == 0 && next.turning_points > 0 &&
-              next.analysis.n_charts() < state.analysis.n_charts()) {
-            // The neighbours closed over the chart with a bend: straighten it out (only on a
-            // monotone labelling, where the new turning points are the only ones).
-            run(candidate);
-            next = LabelingState(mesh_, adjacency_, candidate, turning_points_);
-          }
-          logger().trace("small charts: chart {} ({} faces) radius {} factor {}: charts {} -> {}, small {} -> {}, "
-                         "valid {}, turning points {} -> {}", chart, faces.size(), radius, factor,
-                         state.analysis.n_charts(), next.analysis.n_charts(), state.charts_smaller_than(max_faces),
-                         next.charts_smaller_than(max_faces), next.analysis.valid(), state.turning_points,
-                         next.turning_points);
-          if (!next.analysis.valid() || next.turning_points > state.turning_points ||
-              next.analysis.n_charts() >= state.analysis.n_charts() ||
-              next.charts_smaller_than(max_faces) >= state.charts_smaller_than(max_faces))
-            continue;
-          labels = std::move(candidate);
-          state = std::move(next);
-          gone = true;
-          break;
+      const size_t n_faces = faces.size();
+      dissolve_chart(labels, state, chart, [&](Labeling& candidate, LabelingState& next) {
+        if (next.analysis.valid() && state.turning_points == 0 && next.turning_points > 0 &&
+            next.analysis.n_charts() < state.analysis.n_charts()) {
+          // The neighbours closed over the chart with a bend: straighten it out (only on a
+          // monotone labelling, where the new turning points are the only ones).
+          run(candidate);
+          next = LabelingState(mesh_, adjacency_, candidate, turning_points_);
         }
-        if (gone) break;
-      }
+        logger().trace("small charts: chart {} ({} faces): charts {} -> {}, small {} -> {}, valid {}, "
+                       "turning points {} -> {}", chart, n_faces, state.analysis.n_charts(), next.analysis.n_charts(),
+                       state.charts_smaller_than(max_faces), next.charts_smaller_than(max_faces),
+                       next.analysis.valid(), state.turning_points, next.turning_points);
+        return next.analysis.valid() && next.turning_points <= state.turning_points &&
+               next.analysis.n_charts() < state.analysis.n_charts() &&
+               next.charts_smaller_than(max_faces) < state.charts_smaller_than(max_faces);
+      });
     }
     return charts_before - state.analysis.n_charts();
   }
@@ -273,6 +244,40 @@ class Straightener {
   }
 
  private:
+  /// Re-cuts growing rings around `chart` among the labels found there, the chart's own label
+  /// barred wherever another chart of that label does not already hold the face (so the
+  /// chart cannot just move next door), smallest ring and weakest compactness first. The
+  /// first candidate `accept(candidate, next)` takes (it may change both) replaces `labels`
+  /// and `state`; returns whether one did.
+  template <class Accept>
+  bool dissolve_chart(Labeling& labels, LabelingState& state, int chart, const Accept& accept) {
+    const auto& faces = state.analysis.chart_faces[static_cast<size_t>(chart)];
+    const int label = state.analysis.chart_label[static_cast<size_t>(chart)];
+    const auto bit = static_cast<std::uint8_t>(1u << label);
+    std::vector<int> seeds;
+    for (int f : faces)
+      for (int k = 0; k < 3; ++k) seeds.push_back(mesh_.F(f, k));
+    for (double radius : options_.radii_in_edges) {
+      const auto region = region_near(seeds, radius * mean_edge_length_, [](int) { return true; });
+      std::uint8_t region_labels = 0;
+      for (int f : region) region_labels |= static_cast<std::uint8_t>(1u << labels(f));
+      for (double factor : options_.compactness_factors) {
+        Labeling candidate = labels;
+        recut(candidate, region, region_labels, factor, [&](int f) {
+          const int owner = state.analysis.chart_of_face(f);
+          return owner == chart || labels(f) != label ? bit : std::uint8_t{0};
+        });
+        if (candidate == labels) continue;
+        LabelingState next(mesh_, adjacency_, candidate, turning_points_);
+        if (!accept(candidate, next)) continue;
+        labels = std::move(candidate);
+        state = std::move(next);
+        return true;
+      }
+    }
+    return false;
+  }
+
   /// The smallest chart (fewest faces, then lowest index) under both limits whose faces were
   /// not tried yet; -1 when none.
   int smallest_untried_chart(const ChartAnalysis& analysis, const Eigen::VectorXd& areas, size_t max_faces,
@@ -342,18 +347,14 @@ class Straightener {
   template <class Barred>
   void recut(Labeling& labels, const std::vector<int>& region, std::uint8_t label_set, double factor,
              const Barred& barred) const {
-    std::vector<std::uint8_t> masks(static_cast<size_t>(mesh_.n_faces()), kAllLabels);
-    std::vector<std::uint8_t> active(static_cast<size_t>(mesh_.n_faces()), 0);
+    std::vector<std::uint8_t> masks;
+    masks.reserve(region.size());
     for (int f : region) {
       const std::uint8_t allowed = allowed_.empty() ? kAllLabels : allowed_[static_cast<size_t>(f)];
-      masks[static_cast<size_t>(f)] = static_cast<std::uint8_t>(label_set & allowed & ~barred(f));
-      active[static_cast<size_t>(f)] = masks[static_cast<size_t>(f)] != 0;
+      masks.push_back(static_cast<std::uint8_t>(label_set & allowed & ~barred(f)));
     }
-    LabelingEnergy energy = problem_.make(nullptr, &masks);
-    for (int f : region)
-      for (int l = 0; l < kNumLabels; ++l)
-        if (masks[static_cast<size_t>(f)] >> l & 1) energy.unary(f, l) /= factor;
-    minimize_by_alpha_expansion(energy, labels, active);
+    const LabelingEnergy energy = problem_.make_region(region, nullptr, masks, factor);
+    if (!energy.free_nodes.empty()) minimize_by_alpha_expansion(energy, labels);
   }
 
   const TriMesh& mesh_;

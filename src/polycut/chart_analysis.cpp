@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <span>
 
 #include "polyskel/core/error.h"
 
@@ -45,13 +46,24 @@ void sort_unique(std::vector<int>& v) {
 void trace_boundaries(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency,
                       ChartAnalysis& analysis, const std::vector<int>& boundary_edges) {
   const int n_vertices = mesh.n_vertices();
-  std::vector<std::vector<int>> incident(static_cast<size_t>(n_vertices));
-  for (int e : boundary_edges) {
-    incident[static_cast<size_t>(adjacency.edges(e, 0))].push_back(e);
-    incident[static_cast<size_t>(adjacency.edges(e, 1))].push_back(e);
+  // Boundary edges per vertex, in CSR form (one allocation, not one per vertex: this runs
+  // for every candidate move of the labelling search). boundary_valence is the row size.
+  std::vector<int> offsets(static_cast<size_t>(n_vertices) + 1, 0);
+  for (int v = 0; v < n_vertices; ++v)
+    offsets[static_cast<size_t>(v) + 1] = offsets[static_cast<size_t>(v)] + analysis.boundary_valence[static_cast<size_t>(v)];
+  std::vector<int> incident_edges(static_cast<size_t>(offsets.back()));
+  {
+    std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
+    for (int e : boundary_edges)
+      for (int side = 0; side < 2; ++side)
+        incident_edges[static_cast<size_t>(cursor[static_cast<size_t>(adjacency.edges(e, side))]++)] = e;
   }
+  auto incident = [&](int v) {
+    return std::span<const int>(incident_edges.data() + offsets[static_cast<size_t>(v)],
+                                incident_edges.data() + offsets[static_cast<size_t>(v) + 1]);
+  };
   auto is_node = [&](int v) {
-    const auto n = incident[static_cast<size_t>(v)].size();
+    const auto n = incident(v).size();
     return (n > 0 && n != 2) || analysis.vertex_charts.row_size(v) >= 3;
   };
   std::vector<char> used(static_cast<size_t>(adjacency.n_edges()), 0);
@@ -73,7 +85,7 @@ void trace_boundaries(const TriMesh& mesh, const geometry::MeshAdjacency& adjace
       v = other_end(e, v);
       boundary.vertices.push_back(v);
       if (v == start_vertex || is_node(v)) break;
-      const auto& at_v = incident[static_cast<size_t>(v)];
+      const auto at_v = incident(v);
       e = at_v[0] == e ? at_v[1] : at_v[0];
       if (used[static_cast<size_t>(e)]) break;
     }
@@ -85,7 +97,7 @@ void trace_boundaries(const TriMesh& mesh, const geometry::MeshAdjacency& adjace
   // Open chains start at nodes; in vertex then edge order, so the output is deterministic.
   for (int v = 0; v < n_vertices; ++v) {
     if (!is_node(v)) continue;
-    for (int e : incident[static_cast<size_t>(v)])
+    for (int e : incident(v))
       if (!used[static_cast<size_t>(e)]) walk(v, e, false);
   }
   for (int e : boundary_edges)
@@ -102,6 +114,11 @@ ChartAnalysis analyze_charts(const TriMesh& mesh, const geometry::MeshAdjacency&
   analysis.chart_of_face = label_components(adjacency, labels, n_charts);
   analysis.chart_label.assign(static_cast<size_t>(n_charts), 0);
   analysis.chart_faces.assign(static_cast<size_t>(n_charts), {});
+  {
+    std::vector<int> chart_sizes(static_cast<size_t>(n_charts), 0);
+    for (int f = 0; f < mesh.n_faces(); ++f) ++chart_sizes[static_cast<size_t>(analysis.chart_of_face(f))];
+    for (int c = 0; c < n_charts; ++c) analysis.chart_faces[static_cast<size_t>(c)].reserve(static_cast<size_t>(chart_sizes[static_cast<size_t>(c)]));
+  }
   for (int f = 0; f < mesh.n_faces(); ++f) {
     analysis.chart_label[static_cast<size_t>(analysis.chart_of_face(f))] = labels(f);
     analysis.chart_faces[static_cast<size_t>(analysis.chart_of_face(f))].push_back(f);

@@ -69,7 +69,7 @@ PolycubeEnergy::PolycubeEnergy(const TriMesh& mesh, const geometry::MeshAdjacenc
     }
   pairs_ = std::make_shared<const LabelingEnergy::Pairs>(std::move(pairs));
   pair_weights_ = std::make_shared<const std::vector<double>>(std::move(weights));
-  incidence_ = build_pair_incidence(*pairs_, n_faces);
+  incidence_ = build_pair_incidence(*pairs_, *pair_weights_, n_faces);
 }
 
 LabelingEnergy PolycubeEnergy::make(const Eigen::Matrix<double, Eigen::Dynamic, 6>* bias,
@@ -82,6 +82,36 @@ LabelingEnergy PolycubeEnergy::make(const Eigen::Matrix<double, Eigen::Dynamic, 
     for (int f = 0; f < n_faces(); ++f)
       for (int l = 0; l < kNumLabels; ++l)
         if (!((*allowed)[static_cast<size_t>(f)] >> l & 1)) energy.unary(f, l) = LabelingEnergy::kHardCost;
+  energy.pairs = pairs_;
+  energy.pair_weights = pair_weights_;
+  energy.incidence = incidence_;
+  return energy;
+}
+
+LabelingEnergy PolycubeEnergy::make_region(const std::vector<int>& region,
+                                           const Eigen::Matrix<double, Eigen::Dynamic, 6>* bias,
+                                           const std::vector<std::uint8_t>& region_masks,
+                                           double fidelity_divisor) const {
+  POLYSKEL_CHECK(region_masks.empty() || region_masks.size() == region.size(), "one mask per region face expected");
+  const bool biased = bias != nullptr && bias->rows() == fidelity_.rows();
+  LabelingEnergy energy;
+  energy.n_all_nodes = n_faces();
+  energy.free_nodes.reserve(region.size());
+  for (size_t i = 0; i < region.size(); ++i)
+    if (region_masks.empty() || region_masks[i] != 0) energy.free_nodes.push_back(region[i]);
+  energy.unary.resize(static_cast<Eigen::Index>(energy.free_nodes.size()), kNumLabels);
+  size_t row = 0;
+  for (size_t i = 0; i < region.size(); ++i) {
+    const std::uint8_t mask = region_masks.empty() ? kAllLabels : region_masks[i];
+    if (mask == 0) continue;
+    const int f = region[i];
+    for (int l = 0; l < kNumLabels; ++l) {
+      const double fidelity = fidelity_(f, l) + (biased ? (*bias)(f, l) : 0.0);
+      energy.unary(static_cast<Eigen::Index>(row), l) =
+          (mask >> l & 1) ? fidelity * face_weights_(f) / fidelity_divisor : LabelingEnergy::kHardCost;
+    }
+    ++row;
+  }
   energy.pairs = pairs_;
   energy.pair_weights = pair_weights_;
   energy.incidence = incidence_;

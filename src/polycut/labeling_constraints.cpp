@@ -69,10 +69,14 @@ bool relabel_region(const PolycubeEnergy& problem, Labeling& labels, const std::
                     const Eigen::Matrix<double, Eigen::Dynamic, 6>* bias,
                     const std::vector<std::uint8_t>* allowed, const AlphaExpansionOptions& options) {
   if (region.empty()) return false;
-  std::vector<std::uint8_t> active(static_cast<size_t>(problem.n_faces()), 0);
-  for (int f : region) active[static_cast<size_t>(f)] = 1;
-  const LabelingEnergy energy = problem.make(bias, allowed);
-  const auto stats = minimize_by_alpha_expansion(energy, labels, active, options);
+  std::vector<std::uint8_t> region_masks;
+  if (allowed != nullptr && !allowed->empty()) {
+    region_masks.reserve(region.size());
+    for (int f : region) region_masks.push_back((*allowed)[static_cast<size_t>(f)]);
+  }
+  const LabelingEnergy energy = problem.make_region(region, bias, region_masks);
+  if (energy.free_nodes.empty()) return false;
+  const auto stats = minimize_by_alpha_expansion(energy, labels, {}, options);
   return stats.moves_accepted > 0;
 }
 

@@ -24,36 +24,50 @@
 namespace polyskel::polycut {
 
 /// Pairs per node in CSR form: node p's pairs are pair_index[offsets[p] .. offsets[p+1]),
-/// and neighbour[k] is the other node of pair_index[k] (kept beside it so the hot loops of
-/// a move never chase the pair array).
+/// neighbour[k] is the other node of pair_index[k] and weight[k] its Potts weight (both kept
+/// beside it so the hot loops of a move never chase the pair arrays: on a 92K-face mesh the
+/// weight lookup alone was a fifth of the expansion's own time, cache misses).
 struct PairIncidence {
   std::vector<int> offsets;     ///< #nodes + 1
   std::vector<int> pair_index;  ///< indices into LabelingEnergy::pairs
   std::vector<int> neighbour;   ///< the pair's other node
+  std::vector<double> weight;   ///< the pair's Potts weight
 };
 
 /// The energy E(L) = sum_p U(p, L_p) + sum_{pq} w_pq [L_p != L_q] + K [L_p, L_q opposite].
+///
+/// A sub-problem (a local re-cut) lists its free nodes: only they may change, the others are
+/// boundary conditions, and `unary` holds the free nodes' rows only, so building and solving a
+/// re-cut of a few hundred faces costs nothing in the size of the mesh.
 struct LabelingEnergy {
   using Pairs = std::vector<std::array<int, 2>>;
-  Eigen::Matrix<double, Eigen::Dynamic, 6> unary;  ///< #nodes x 6 (forbidden labels: kHardCost)
+  /// #nodes x 6, or #free_nodes x 6 for a sub-problem (forbidden labels: kHardCost).
+  Eigen::Matrix<double, Eigen::Dynamic, 6> unary;
+  /// Sub-problem only: the free nodes, ascending (unary row i is free_nodes[i]'s), and the
+  /// number of nodes of the whole problem.
+  std::vector<int> free_nodes;
+  int n_all_nodes = 0;
   /// Node pairs that must not be opposite, and their Potts weights (0: constraint only);
   /// shared, since the many energies of one hill climbing differ only in their unaries.
   std::shared_ptr<const Pairs> pairs;
   std::shared_ptr<const std::vector<double>> pair_weights;
-  /// Pairs per node; built on demand when null.
+  /// Pairs per node (with the weights above); built on demand when null.
   std::shared_ptr<const PairIncidence> incidence;
 
   /// Cost standing for "infinite": far above any reachable energy, far below overflow.
   static constexpr double kHardCost = 1e9;
 
-  [[nodiscard]] int n_nodes() const { return static_cast<int>(unary.rows()); }
+  [[nodiscard]] bool is_subproblem() const { return !free_nodes.empty(); }
+  [[nodiscard]] int n_nodes() const { return is_subproblem() ? n_all_nodes : static_cast<int>(unary.rows()); }
   [[nodiscard]] double pair_cost(size_t pair, int label_p, int label_q) const;
+  /// E(labels); whole problems only.
   [[nodiscard]] double evaluate(const Eigen::VectorXi& labels) const;
 };
 
-/// Builds the per-node pair incidence of `pairs` (for LabelingEnergy::incidence).
-std::shared_ptr<const PairIncidence> build_pair_incidence(
-    const LabelingEnergy::Pairs& pairs, int n_nodes);
+/// Builds the per-node pair incidence of `pairs` and their `weights` (for
+/// LabelingEnergy::incidence).
+std::shared_ptr<const PairIncidence> build_pair_incidence(const LabelingEnergy::Pairs& pairs,
+                                                          const std::vector<double>& weights, int n_nodes);
 
 struct AlphaExpansionOptions {
   int max_sweeps = 8;            ///< full cycles over the six labels
@@ -67,8 +81,8 @@ struct AlphaExpansionStats {
 };
 
 /// Minimises `energy` by alpha-expansion, starting from and overwriting `labels`.
-/// Only nodes with active[p] != 0 may change (empty span: all nodes); the others act as
-/// boundary conditions. Deterministic.
+/// Only nodes with active[p] != 0 may change (empty span: all nodes; a sub-problem: its free
+/// nodes, and `active` must be empty); the others act as boundary conditions. Deterministic.
 AlphaExpansionStats minimize_by_alpha_expansion(const LabelingEnergy& energy,
                                                 Eigen::VectorXi& labels,
                                                 std::span<const std::uint8_t> active = {},

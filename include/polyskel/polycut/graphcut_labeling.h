@@ -56,6 +56,15 @@ class PolycubeEnergy {
   [[nodiscard]] LabelingEnergy make(const Eigen::Matrix<double, Eigen::Dynamic, 6>* bias = nullptr,
                                     const std::vector<std::uint8_t>* allowed = nullptr) const;
 
+  /// The sub-problem of a local re-cut (LabelingEnergy::free_nodes): faces `region`
+  /// (ascending) may change, among the labels of `region_masks[i]` for region[i] (empty: all;
+  /// faces with no label left stay fixed), with an optional bias (#F x 6) and the fidelity
+  /// divided by `fidelity_divisor` (which raises c by that factor).
+  [[nodiscard]] LabelingEnergy make_region(const std::vector<int>& region,
+                                           const Eigen::Matrix<double, Eigen::Dynamic, 6>* bias,
+                                           const std::vector<std::uint8_t>& region_masks,
+                                           double fidelity_divisor = 1.0) const;
+
   /// Unbiased energy of a labelling (the thesis' E(S), with our weights).
   [[nodiscard]] double evaluate(const Labeling& labels) const;
 

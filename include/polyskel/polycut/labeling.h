@@ -6,6 +6,7 @@
 /// 4=+Z, 5=-Z, the convention of Evocube and validity-first labelling.
 
 #include <array>
+#include <cstdint>
 
 #include <Eigen/Core>
 
@@ -15,6 +16,8 @@ namespace polyskel::polycut {
 using Labeling = Eigen::VectorXi;
 
 inline constexpr int kNumLabels = 6;
+/// Label mask with every label allowed (bit l = label l).
+inline constexpr std::uint8_t kAllLabels = 0x3f;
 
 /// Axis (0=X, 1=Y, 2=Z) of a label.
 constexpr int label_axis(int label) { return label / 2; }

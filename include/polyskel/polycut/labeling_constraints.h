@@ -14,8 +14,6 @@
 
 namespace polyskel::polycut {
 
-inline constexpr std::uint8_t kAllLabels = 0x3f;
-
 /// Faces whose centroid lies within `radius` of a point, through a uniform grid; built once.
 class FaceLocator {
  public:
