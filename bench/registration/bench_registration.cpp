@@ -92,18 +92,7 @@ std::vector<Case> synthetic_cases() {
   cases.push_back({"tube, 2 limbs", tube,
                    {{Vec3(0.5, 0, 0), Vec3::UnitX(), Vec3::UnitZ(), 50 * kDegree, 0.1},
                     {Vec3(-0.5, 0, 0), -Vec3::UnitX(), Vec3(0, 1, 1).normalized(), -35 * kDegree, 0.1}}});
-  std::vector<std::array<int, 3>> voxels;
-  for (int x = 0; x < 6; ++x)
-    for (int y = 0; y < 6; ++y)
-      for (int z = 0; z < 2; ++z) voxels.push_back({x, y, z});
-  for (int i = 0; i < 3; ++i)
-    for (int a = 2; a < 4; ++a)
-      for (int z = 0; z < 2; ++z) {
-        voxels.push_back({6 + i, a, z});
-        voxels.push_back({-1 - i, a, z});
-        voxels.push_back({a, 6 + i, z});
-        voxels.push_back({a, -1 - i, z});
-      }
+  const auto voxels = test::plus_star_voxels();
   cases.push_back({"voxel star, 2 arms", test::voxel_surface(voxels, 3),
                    {{Vec3(6.6, 3, 1), Vec3::UnitX(), Vec3::UnitY(), 40 * kDegree, 0.5},
                     {Vec3(3, 6.6, 1), Vec3::UnitY(), Vec3::UnitZ(), -45 * kDegree, 0.5}}});

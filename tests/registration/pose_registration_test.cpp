@@ -94,18 +94,7 @@ ArticulatedCase tube_case(bool both_ends) {
 /// Flat faces keep zero Gaussian curvature when bent, so curvature alone cannot separate the
 /// moving arms from the body: the case the consensus choice exists for.
 ArticulatedCase voxel_star_case() {
-  std::vector<std::array<int, 3>> voxels;
-  for (int x = 0; x < 6; ++x)
-    for (int y = 0; y < 6; ++y)
-      for (int z = 0; z < 2; ++z) voxels.push_back({x, y, z});
-  for (int i = 0; i < 3; ++i)
-    for (int a = 2; a < 4; ++a)
-      for (int z = 0; z < 2; ++z) {
-        voxels.push_back({6 + i, a, z});
-        voxels.push_back({-1 - i, a, z});
-        voxels.push_back({a, 6 + i, z});
-        voxels.push_back({a, -1 - i, z});
-      }
+  const auto voxels = test::plus_star_voxels();
   ArticulatedCase c{"voxel_star", test::voxel_surface(voxels, 3), {}};
   c.joints.push_back({Vec3(6.6, 3, 1), Vec3::UnitX(), Vec3::UnitY(), 40.0 * kDegree, 0.5});
   c.joints.push_back({Vec3(3, 6.6, 1), Vec3::UnitY(), Vec3::UnitZ(), -45.0 * kDegree, 0.5});

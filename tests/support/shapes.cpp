@@ -45,6 +45,22 @@ TriMesh from_lists(const Eigen::MatrixX3d& V, const std::vector<std::array<int, 
 
 }  // namespace
 
+std::vector<std::array<int, 3>> plus_star_voxels() {
+  std::vector<std::array<int, 3>> voxels;
+  for (int x = 0; x < 6; ++x)
+    for (int y = 0; y < 6; ++y)
+      for (int z = 0; z < 2; ++z) voxels.push_back({x, y, z});
+  for (int i = 0; i < 3; ++i)
+    for (int a = 2; a < 4; ++a)
+      for (int z = 0; z < 2; ++z) {
+        voxels.push_back({6 + i, a, z});
+        voxels.push_back({-1 - i, a, z});
+        voxels.push_back({a, 6 + i, z});
+        voxels.push_back({a, -1 - i, z});
+      }
+  return voxels;
+}
+
 TriMesh voxel_surface(const std::vector<std::array<int, 3>>& voxels, int subdivisions) {
   const std::set<std::array<int, 3>> occupied(voxels.begin(), voxels.end());
   const long n = subdivisions;

@@ -17,6 +17,10 @@ namespace polyskel::test {
 /// Voxels that touch only along an edge or a vertex give a non-manifold surface: avoid them.
 TriMesh voxel_surface(const std::vector<std::array<int, 3>>& voxels, int subdivisions);
 
+/// The voxels of a flat plus-shaped body: a 6 x 6 x 2 slab with a 3-voxel arm, 2 voxels
+/// wide, leaving the middle of each side (arm tips at x or y = -3 and 9).
+std::vector<std::array<int, 3>> plus_star_voxels();
+
 /// Axis-aligned unit cube [0,1]^3 with n x n quads per side.
 TriMesh grid_cube(int n);
 
