@@ -1,8 +1,11 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "polyskel/polycut/boundary_straightening.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <queue>
@@ -97,15 +100,81 @@ class Straightener {
   /// the labels of the charts reaching beyond the region only, so small charts squeezed
   /// inside dissolve. A candidate that breaks validity is repaired (§2.4.1-2.4.2) first.
   bool try_boundary(Labeling& labels, LabelingState& state, size_t b, BoundaryStraighteningResult& result) {
-    const ChartBoundary boundary = state.analysis.boundaries[b];
-    const std::vector<int> turning = state.monotonicity[b].turning_vertices;
+    const ChartBoundary& boundary = state.analysis.boundaries[b];
     const int label_a = state.analysis.chart_label[static_cast<size_t>(boundary.chart_a)];
     const int label_b = state.analysis.chart_label[static_cast<size_t>(boundary.chart_b)];
     std::vector<char> on_boundary(static_cast<size_t>(mesh_.n_vertices()), 0);
     for (int v : boundary.vertices) on_boundary[static_cast<size_t>(v)] = 1;
+    const std::vector<Trial> trials = plan_trials(labels, state, b);
     // A move that creates one chart (a PolyCube face the turning boundary was missing) is
     // kept only when no move without one works, and only if that chart is not a sliver.
-    std::optional<std::pair<Labeling, LabelingState>> with_new_chart;
+    std::optional<Outcome> with_new_chart;
+    // Candidates are independent: a batch is evaluated in parallel and scanned in order, so
+    // the move kept is the first that works whatever the thread count (a fixed batch size
+    // keeps even the work done the same).
+    constexpr size_t kBatch = 4;
+    for (size_t start = 0; start < trials.size(); start += kBatch) {
+      const size_t end = std::min(start + kBatch, trials.size());
+      std::vector<std::optional<Outcome>> outcomes(end - start);
+      tbb::parallel_for(start, end, [&](size_t i) { outcomes[i - start] = evaluate(trials[i], labels, state, on_boundary); });
+      for (size_t i = start; i < end; ++i) {
+        ++result.moves_tried;
+        auto& outcome = outcomes[i - start];
+        if (!outcome) continue;  // the re-cut changed nothing
+        const LabelingState& next = outcome->state;
+        logger().trace("straightening: boundary {} move {} radius {} factor {} region {}: charts {} -> {}, valid {}, "
+                       "turning points {} -> {}, small charts {} -> {}", b, static_cast<int>(trials[i].move),
+                       trials[i].radius, trials[i].factor, trials[i].region->size(), state.analysis.n_charts(),
+                       next.analysis.n_charts(), next.analysis.valid(), state.turning_points, next.turning_points,
+                       state.charts_smaller_than(options_.min_new_chart_faces),
+                       next.charts_smaller_than(options_.min_new_chart_faces));
+        if (state.improved_by(next)) {
+          labels = std::move(outcome->labels);
+          state = std::move(outcome->state);
+          ++result.moves_kept;
+          return true;
+        }
+        if (!with_new_chart && options_.allow_new_chart && state.improved_by(next, 1) &&
+            next.charts_smaller_than(options_.min_new_chart_faces) <= state.charts_smaller_than(options_.min_new_chart_faces))
+          with_new_chart = std::move(outcome);
+      }
+    }
+    if (with_new_chart) {
+      labels = std::move(with_new_chart->labels);
+      state = std::move(with_new_chart->state);
+      ++result.moves_kept;
+      ++result.charts_created;
+      return true;
+    }
+    logger().debug("straightening: boundary {} ({} | {}, {} edges, axis {}) keeps its turning points at {}", b,
+                   label_name(label_a), label_name(label_b), boundary.edges.size(), boundary.axis,
+                   fmt::join(state.monotonicity[b].turning_vertices, " "));
+    return false;
+  }
+
+  /// One candidate move: a re-cut of `region` among `labels_in_move`, `barred` on faces
+  /// touching the boundary, with c multiplied by `factor`.
+  struct Trial {
+    Move move;
+    double radius;
+    double factor;
+    std::shared_ptr<const std::vector<int>> region;  ///< shared by the factors of one radius
+    std::uint8_t labels_in_move;
+    std::uint8_t barred;
+  };
+  struct Outcome {
+    Labeling labels;
+    LabelingState state;
+  };
+
+  /// The moves on boundary b, in the order they are tried (smallest region and weakest
+  /// compactness first within each move).
+  std::vector<Trial> plan_trials(const Labeling& labels, const LabelingState& state, size_t b) const {
+    const ChartBoundary& boundary = state.analysis.boundaries[b];
+    const auto& turning = state.monotonicity[b].turning_vertices;
+    const int label_a = state.analysis.chart_label[static_cast<size_t>(boundary.chart_a)];
+    const int label_b = state.analysis.chart_label[static_cast<size_t>(boundary.chart_b)];
+    std::vector<Trial> trials;
     for (Move move : {Move::Straighten, Move::Recut, Move::ShrinkA, Move::ShrinkB, Move::Flip, Move::Dissolve,
                        Move::Bridge})
       for (double radius : options_.radii_in_edges) {
@@ -114,62 +183,43 @@ class Straightener {
           const int chart = state.analysis.chart_of_face(f);
           return move != Move::Straighten || chart == boundary.chart_a || chart == boundary.chart_b;
         };
-        const auto region = region_near(turning, radius * mean_edge_length_, in_move);
-        if (region.size() < 2) continue;
+        auto region = std::make_shared<const std::vector<int>>(region_near(turning, radius * mean_edge_length_, in_move));
+        if (region->size() < 2) continue;
         std::uint8_t labels_in_move = 0;
         if (move == Move::Straighten)
           labels_in_move = static_cast<std::uint8_t>((1u << label_a) | (1u << label_b));
         else if (move == Move::Dissolve)
-          labels_in_move = labels_of_charts_crossing(state.analysis, region);
+          labels_in_move = labels_of_charts_crossing(state.analysis, *region);
         else
-          for (int f : region) labels_in_move |= static_cast<std::uint8_t>(1u << labels(f));
+          for (int f : *region) labels_in_move |= static_cast<std::uint8_t>(1u << labels(f));
         if (move == Move::Bridge) labels_in_move |= static_cast<std::uint8_t>(3u << (2 * boundary.axis));
         std::uint8_t barred = 0;
         if (move == Move::ShrinkA || move == Move::Flip) barred |= static_cast<std::uint8_t>(1u << label_a);
         if (move == Move::ShrinkB || move == Move::Flip) barred |= static_cast<std::uint8_t>(1u << label_b);
-        for (double factor : options_.compactness_factors) {
-          ++result.moves_tried;
-          Labeling candidate = labels;
-          recut(candidate, region, labels_in_move, factor, [&](int f) {
-            for (int k = 0; k < 3; ++k)
-              if (on_boundary[static_cast<size_t>(mesh_.F(f, k))]) return barred;
-            return std::uint8_t{0};
-          });
-          if (candidate == labels) continue;
-          LabelingState next(mesh_, adjacency_, candidate, turning_points_);
-          if (!next.analysis.valid() && state.analysis.valid()) {
-            repair_validity(mesh_, adjacency_, problem_, candidate, allowed_);
-            next = LabelingState(mesh_, adjacency_, candidate, turning_points_);
-          }
-          logger().trace("straightening: boundary {} move {} radius {} factor {} region {}: charts {} -> {}, valid {}, "
-                         "turning points {} -> {}, small charts {} -> {}", b, static_cast<int>(move), radius, factor,
-                         region.size(), state.analysis.n_charts(), next.analysis.n_charts(), next.analysis.valid(),
-                         state.turning_points, next.turning_points, state.charts_smaller_than(options_.min_new_chart_faces),
-                         next.charts_smaller_than(options_.min_new_chart_faces));
-          if (!state.improved_by(next)) {
-            if (!with_new_chart && options_.allow_new_chart && state.improved_by(next, 1) &&
-                next.charts_smaller_than(options_.min_new_chart_faces) <=
-                    state.charts_smaller_than(options_.min_new_chart_faces))
-              with_new_chart.emplace(std::move(candidate), std::move(next));
-            continue;
-          }
-          labels = std::move(candidate);
-          state = std::move(next);
-          ++result.moves_kept;
-          return true;
-        }
+        for (double factor : options_.compactness_factors)
+          trials.push_back({move, radius, factor, region, labels_in_move, barred});
       }
-    if (with_new_chart) {
-      labels = std::move(with_new_chart->first);
-      state = std::move(with_new_chart->second);
-      ++result.moves_kept;
-      ++result.charts_created;
-      return true;
+    return trials;
+  }
+
+  /// The labelling a trial gives and its analysis (validity repaired if the move broke it);
+  /// nothing when the re-cut changes no face. Thread-safe: reads only shared state.
+  std::optional<Outcome> evaluate(const Trial& trial, const Labeling& labels, const LabelingState& state,
+                                  const std::vector<char>& on_boundary) const {
+    Labeling candidate = labels;
+    recut(candidate, *trial.region, trial.labels_in_move, trial.factor, [&](int f) {
+      for (int k = 0; k < 3; ++k)
+        if (on_boundary[static_cast<size_t>(mesh_.F(f, k))]) return trial.barred;
+      return std::uint8_t{0};
+    });
+    if (std::all_of(trial.region->begin(), trial.region->end(), [&](int f) { return candidate(f) == labels(f); }))
+      return std::nullopt;
+    LabelingState next(mesh_, adjacency_, candidate, turning_points_);
+    if (!next.analysis.valid() && state.analysis.valid()) {
+      repair_validity(mesh_, adjacency_, problem_, candidate, allowed_);
+      next = LabelingState(mesh_, adjacency_, candidate, turning_points_);
     }
-    logger().debug("straightening: boundary {} ({} | {}, {} edges, axis {}) keeps its turning points at {}", b,
-                   label_name(label_a), label_name(label_b), boundary.edges.size(), boundary.axis,
-                   fmt::join(turning, " "));
-    return false;
+    return Outcome{std::move(candidate), std::move(next)};
   }
 
  public:
