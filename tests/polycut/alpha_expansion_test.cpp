@@ -78,8 +78,12 @@ TEST(AlphaExpansion, region_subproblem_matches_the_masked_whole_problem) {
   EXPECT_NE(sub, cube.labels);  // the re-cut did something
   // Faces outside the region never change; barred labels are never taken.
   for (int f = 0; f < cube.mesh.n_faces(); ++f) {
-    if (!std::binary_search(region.begin(), region.end(), f)) EXPECT_EQ(sub(f), cube.labels(f));
-    if (sub(f) != cube.labels(f)) EXPECT_TRUE(allowed[static_cast<size_t>(f)] >> sub(f) & 1);
+    if (!std::binary_search(region.begin(), region.end(), f)) {
+      EXPECT_EQ(sub(f), cube.labels(f));
+    }
+    if (sub(f) != cube.labels(f)) {
+      EXPECT_TRUE(allowed[static_cast<size_t>(f)] >> sub(f) & 1);
+    }
   }
   EXPECT_FALSE(has_opposite_pair(local, sub));
 }
