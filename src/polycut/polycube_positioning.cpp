@@ -10,6 +10,7 @@
 #include "polycut/detail/deformation_engine.h"
 #include "polycut/detail/polycube_charts.h"
 #include "polycut/detail/tet_untangling.h"
+#include "polyskel/polycut/polycube_edge_orientation.h"
 #include "polyskel/core/error.h"
 #include "polyskel/core/log.h"
 
@@ -54,30 +55,33 @@ struct PlaneOrder {
   double sign = 1.0, gap = 0.0;
 };
 
-/// The order each chain needs, read on the (soft-planar) positions U: walking a chart's boundary
-/// with the chart on the left (its triangles are counter-clockwise seen along the label), the
-/// side of the chain where the chart's triangles lie fixes the walking direction along the
-/// chain's axis. Chains whose two charts disagree are left out.
-std::vector<PlaneOrder> chain_plane_orders(const TriMesh& surface, const detail::PolycubeCharts& charts,
-                                           const Eigen::MatrixX3d& U) {
+/// The order each PolyCube edge needs, read on the (soft-planar) positions U: walking a chart's
+/// boundary with the chart on the left (its triangles are counter-clockwise seen along the
+/// label), the side of the edge where the chart's triangles lie fixes the walking direction
+/// along the edge's axis. +1 / -1 as PolycubeEdgeOrientation::sign; 0 where the two charts
+/// disagree (U folded there) or the edge has zero length.
+std::vector<int> edge_signs_read_on(const TriMesh& surface, const detail::PolycubeCharts& charts,
+                                    const std::vector<PolycubeEdge>& edges, const Eigen::MatrixX3d& U) {
   std::unordered_map<long long, int> face_of_half_edge;
   const long long n = surface.n_vertices();
   for (int f = 0; f < surface.n_faces(); ++f)
     for (int k = 0; k < 3; ++k) face_of_half_edge[surface.F(f, k) * n + surface.F(f, (k + 1) % 3)] = f;
-  std::vector<PlaneOrder> orders;
-  for (const detail::PolycubeChain& chain : detail::polycube_chains(surface.F, surface.n_vertices(), charts)) {
-    const std::vector<int>& path = chain.vertices;
-    const std::array<int, 2> axes{label_axis(charts.chart_label[static_cast<size_t>(chain.charts[0])]),
-                                  label_axis(charts.chart_label[static_cast<size_t>(chain.charts[1])])};
-    const int axis = 3 - axes[0] - axes[1];
-    const int first = charts.vertex_plane(path.front(), axis), last = charts.vertex_plane(path.back(), axis);
-    if (first < 0 || last < 0 || first == last) continue;
+  std::vector<int> signs;
+  for (const PolycubeEdge& edge : edges) {
+    const std::vector<int>& path = edge.vertices;
+    const std::array<int, 2> axes{label_axis(charts.chart_label[static_cast<size_t>(edge.charts[0])]),
+                                  label_axis(charts.chart_label[static_cast<size_t>(edge.charts[1])])};
+    const int axis = edge.axis;
+    if (edge.first_plane < 0 || edge.last_plane < 0 || edge.first_plane == edge.last_plane) {
+      signs.push_back(0);
+      continue;
+    }
     std::array<double, 2> sign{};
     for (int side = 0; side < 2; ++side) {
-      const int chart = chain.charts[static_cast<size_t>(side)];
-      const int across = axes[static_cast<size_t>(1 - side)];  // the chain lies on a plane of this axis
+      const int chart = edge.charts[static_cast<size_t>(side)];
+      const int across = axes[static_cast<size_t>(1 - side)];  // the edge lies on a plane of this axis
       const std::array<int, 2> uv = detail::chart_plane_axes(charts.chart_label[static_cast<size_t>(chart)]);
-      const double frame = uv[0] == axis ? 1.0 : -1.0;  // (u, v) = (chain axis, across) or (across, chain axis)
+      const double frame = uv[0] == axis ? 1.0 : -1.0;  // (u, v) = (edge axis, across) or (across, edge axis)
       double sum = 0.0;
       for (size_t k = 0; k + 1 < path.size(); ++k) {
         for (const auto& [i, j, forward] : {std::tuple{path[k], path[k + 1], 1.0}, std::tuple{path[k + 1], path[k], -1.0}}) {
@@ -91,10 +95,21 @@ std::vector<PlaneOrder> chain_plane_orders(const TriMesh& surface, const detail:
       }
       sign[static_cast<size_t>(side)] = sum > 0.0 ? 1.0 : (sum < 0.0 ? -1.0 : 0.0);
     }
-    if (sign[0] == 0.0 || sign[0] != sign[1]) continue;
+    signs.push_back(sign[0] != 0.0 && sign[0] == sign[1] ? static_cast<int>(sign[0]) : 0);
+  }
+  return signs;
+}
+
+/// The plane orders of the oriented edges, each at least a quarter of the edge's length (on U).
+std::vector<PlaneOrder> plane_orders(const std::vector<PolycubeEdge>& edges, const std::vector<int>& sign,
+                                     const Eigen::MatrixX3d& U) {
+  std::vector<PlaneOrder> orders;
+  for (size_t e = 0; e < edges.size(); ++e) {
+    if (sign[e] == 0) continue;
+    const std::vector<int>& path = edges[e].vertices;
     double length = 0.0;
     for (size_t k = 0; k + 1 < path.size(); ++k) length += (U.row(path[k + 1]) - U.row(path[k])).norm();
-    orders.push_back({first, last, sign[0], 0.25 * length});
+    orders.push_back({edges[e].first_plane, edges[e].last_plane, static_cast<double>(sign[e]), 0.25 * length});
   }
   return orders;
 }
@@ -146,7 +161,18 @@ PolycubePositioningResult position_polycube(const TriMesh& surface, const TetMes
   if (options.enforce_plane_order) {
     // The hard solve does not order the planes: a small face can come out mirrored (its two
     // bounding planes swapped), which no embedding of its chart can repair.
-    result.n_plane_orders_violated = enforce_plane_orders(chain_plane_orders(surface, charts, soft), plane_coordinates);
+    const std::vector<PolycubeEdge> edges = polycube_edges(surface, labeling);
+    const PolycubeEdgeOrientation orientation = orient_polycube_edges(
+        surface, labeling, edges, edge_signs_read_on(surface, charts, edges, soft), plane_coordinates);
+    result.n_faces_misturned = orientation.n_bad_faces_before;
+    result.n_faces_misturned_after = orientation.n_bad_faces;
+    result.n_corners_misturned_after = orientation.n_bad_corners;
+    result.n_plane_pairs_reoriented = orientation.n_pairs_flipped;
+    logger().debug("positioning: edge orientation: {} faces with a wrong turning number ({} corners with two reflex "
+                   "angles), {} plane pairs reversed, {} faces / {} corners left",
+                   orientation.n_bad_faces_before, orientation.n_bad_corners_before, orientation.n_pairs_flipped,
+                   orientation.n_bad_faces, orientation.n_bad_corners);
+    result.n_plane_orders_violated = enforce_plane_orders(plane_orders(edges, orientation.sign, soft), plane_coordinates);
     for (int v = 0; v < surface.n_vertices(); ++v)
       for (int axis = 0; axis < 3; ++axis)
         if (charts.vertex_plane(v, axis) >= 0) U(v, axis) = plane_coordinates(charts.vertex_plane(v, axis));

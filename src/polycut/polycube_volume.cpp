@@ -68,6 +68,9 @@ PolycubeVolumeResult run_polycube_volume(const TriMesh& input_surface, const Lab
   for (int mask : axes_at_vertex) result.n_corners += mask == 7 ? 1 : 0;
   result.n_polycube_edges = map.n_polycube_edges;
   result.n_degenerate_polycube_edges = map.n_degenerate_polycube_edges;
+  result.n_faces_misturned = positioned.n_faces_misturned;
+  result.n_faces_misturned_after = positioned.n_faces_misturned_after + positioned.n_corners_misturned_after;
+  result.n_plane_pairs_reoriented = positioned.n_plane_pairs_reoriented;
   const double diagonal = geometry::bounding_box(surface.V).diagonal();
   result.input_diagonal = diagonal;
   result.planarity_residual_rel = diagonal > 0.0 ? map.planarity_residual / diagonal : 0.0;

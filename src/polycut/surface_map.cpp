@@ -191,8 +191,20 @@ detail::FoldoverFreeStats improve_surface_map(const TriMesh& surface, const Labe
   };
   const Eigen::MatrixX3d initial = P;
   std::vector<char> frozen(static_cast<size_t>(P.rows()), 0);
+  // Phase 0, the folded charts alone: cheap (small charts), so it can afford the patience that
+  // untangling into a concave face needs.
+  const std::vector<int> initial_flips = chart_flips(P);
+  for (int f = 0; f < surface.n_faces(); ++f)
+    if (initial_flips[static_cast<size_t>(charts.chart_of_face(f))] == 0)
+      for (int k = 0; k < 3; ++k) frozen[static_cast<size_t>(surface.F(f, k))] = 1;
+  set_free(false, frozen);
+  const detail::FoldoverFreeStats untangling = detail::optimise_foldover_free(usable, free_mask, P, options.surface_untangling);
+  std::fill(frozen.begin(), frozen.end(), 0);
   set_free(false, frozen);
   detail::FoldoverFreeStats stats = detail::optimise_foldover_free(usable, free_mask, P, options.surface_energy);
+  stats.n_inverted_before = untangling.n_inverted_before;
+  stats.n_outer_iterations += untangling.n_outer_iterations;
+  stats.n_evaluations += untangling.n_evaluations;
   const std::vector<int> flips = chart_flips(P);
   int n_frozen_charts = 0;
   for (int f = 0; f < surface.n_faces(); ++f) {

@@ -5,6 +5,7 @@
 
 #include "polyskel/core/error.h"
 #include "polyskel/core/parallel.h"
+#include "polyskel/polycut/polycube_edge_orientation.h"
 #include "polycut/volume_test_support.h"
 
 namespace polyskel::polycut {
@@ -35,6 +36,8 @@ TEST_P(PolycubePositioningOnShape, gives_an_exact_polycube_without_inverted_tets
     EXPECT_EQ(plane.axis, label_axis(labeling(f)));
     for (int k = 0; k < 3; ++k) EXPECT_LE(std::abs(result.V(shape.mesh.F(f, k), plane.axis) - plane.coordinate), kPlanarityTolerance * diagonal);
   }
+  // Every face polygon turns as an embedded face does (4 per outer loop, -4 per hole).
+  for (const auto& [turning, expected] : polycube_face_turnings(shape.mesh, labeling, result.V)) EXPECT_EQ(turning, expected);
   // The PolyCube keeps the size of the input (Eq. 2.4 preserves edge lengths).
   const double polycube_diagonal = geometry::bounding_box(result.V).diagonal();
   EXPECT_GT(polycube_diagonal, 0.7 * diagonal);

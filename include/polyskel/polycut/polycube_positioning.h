@@ -58,6 +58,13 @@ struct PolycubePositioningResult {
   double planarity_residual = 0.0;     ///< max |coordinate - plane| over chart vertices (0 by construction)
   int n_inverted_tets = 0;             ///< signed volume <= 0 in the positioned mesh
   int n_plane_orders_violated = 0;     ///< PolyCube edges whose end planes the hard solve misordered
+  /// Faces whose turning number the orientation read on the soft solution got wrong (see
+  /// polycube_edge_orientation.h), those left after its repair, corners left with two reflex
+  /// angles, and plane pairs whose order the repair reversed.
+  int n_faces_misturned = 0;
+  int n_faces_misturned_after = 0;
+  int n_corners_misturned_after = 0;
+  int n_plane_pairs_reoriented = 0;
   int n_inverted_tets_before_untangling = 0;  ///< the same right after the hard solve
   int n_flipped_faces = 0;             ///< surface triangles whose normal is not their label direction
   double normal_deviation_input_deg = 0.0;     ///< area-weighted mean angle normal vs label, input

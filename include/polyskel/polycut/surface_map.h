@@ -30,6 +30,10 @@ struct SurfaceMapOptions {
   bool slide_on_edges = true;
   /// Surface: shape (conformal) term dominant, as for parameterisations.
   MapEnergyOptions surface_energy{.theta = 0.1};
+  /// First, the charts the initial embedding folded are untangled alone (the others stay), with
+  /// more patience: bimba (c = 4) needs 136 eps updates, with long stretches where the number of
+  /// flips does not fall while the smallest determinant still grows. Ours.
+  MapEnergyOptions surface_untangling{.theta = 0.1, .max_outer_iterations = 300, .stall_iterations = 60};
   /// Volume: shape and volume terms balanced.
   MapEnergyOptions volume_energy{.theta = 0.5, .max_lbfgs_iterations = 100};
   /// Untangling sweeps for the volume after the surface moved (see PolycubePositioningOptions);

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#pragma once
+/// @file
+/// Orientation of the PolyCube edges: for every PolyCube edge (a chart boundary between two
+/// corners, along the axis neither of its charts is normal to), which of its two end planes comes
+/// first along that axis. The positioning (§2.5) needs it to order the planes; the hard solve of
+/// Eq. 2.4 alone leaves small faces mirrored.
+///
+/// Why a global check: the orientation read locally on the soft-planar solution (which side of the
+/// edge each chart lies on) is wrong where that solution is folded, and then a PolyCube face
+/// polygon can come out with a turning number no simple polygon has (bimba at c = 4: a 12-corner
+/// -Z face and an 8-corner +X face turned by 0 instead of 360 degrees, so no embedding of their
+/// charts exists and the map keeps its flips). Walking the boundary of an embedded planar face
+/// with the face on the left turns by 4 quarter turns per outer loop and -4 per hole, 4 x its
+/// Euler characteristic in all; at a valence-3 corner of an orthogonal polyhedron at most one of
+/// the three faces has a reflex (270 degree) angle. The orientation flips, as cheaply as it can,
+/// the order of plane pairs until every face and corner satisfies both. Not in the thesis (the
+/// PolyCube literature checks the same turning condition on labellings, e.g. Eppstein & Mumford
+/// 2010 for the corner types).
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "polyskel/core/types.h"
+#include "polyskel/polycut/labeling.h"
+
+namespace polyskel::polycut {
+
+/// One PolyCube edge: a chart boundary chain from corner to corner.
+struct PolycubeEdge {
+  std::array<int, 2> charts{};  ///< the two charts (numbered as PolycubePositioningResult::chart_label)
+  std::vector<int> vertices;    ///< corner, ..., corner
+  int axis = 0;                 ///< the axis the edge runs along
+  /// Planes (PolycubePositioningResult::planes numbering) of its first and last corner along
+  /// `axis`; equal planes make a zero-length edge.
+  int first_plane = -1, last_plane = -1;
+};
+
+/// The PolyCube edges of a labelling, in a deterministic order.
+/// @throws InvalidInputError as analyse_polycube_charts (wrong size, opposite labels on a vertex).
+std::vector<PolycubeEdge> polycube_edges(const TriMesh& surface, const Labeling& labeling);
+
+struct PolycubeEdgeOrientation {
+  /// Per edge (polycube_edges order): +1 when its last plane must be above its first along its
+  /// axis, -1 below, 0 for a zero-length edge (first_plane == last_plane).
+  std::vector<int> sign;
+  /// Per chart: quarter turns of its face polygon under `sign`, and the value of an embedded
+  /// face (4 x the chart's Euler characteristic). Charts with a boundary loop without corners
+  /// count as satisfied (nothing to orient).
+  std::vector<int> face_turning, face_expected_turning;
+  int n_bad_faces_before = 0;    ///< faces whose turning was wrong under the preferred signs
+  int n_bad_faces = 0;           ///< ... left after the repair
+  int n_bad_corners_before = 0;  ///< corners with more than one reflex face angle, before
+  int n_bad_corners = 0;         ///< ... after
+  int n_pairs_flipped = 0;       ///< plane pairs whose order the repair reversed
+};
+
+/// Orients the edges: per plane pair, the length-weighted vote of `preferred_sign` (per edge, 0 =
+/// no preference) over the edges between those planes, else the order of `plane_coordinates`;
+/// then, while some face has the wrong turning number or some corner two reflex angles, the
+/// plane-pair flip that repairs most, cheapest first (cost: how far `plane_coordinates` must move).
+/// @pre `edges` == polycube_edges(surface, labeling), preferred_sign.size() == edges.size().
+PolycubeEdgeOrientation orient_polycube_edges(const TriMesh& surface, const Labeling& labeling,
+                                              const std::vector<PolycubeEdge>& edges,
+                                              const std::vector<int>& preferred_sign,
+                                              const Eigen::VectorXd& plane_coordinates);
+
+/// Turning numbers of the face polygons of a PolyCube whose surface vertices are `V` (rows of
+/// `surface`'s vertices; edge directions read from its corners), as in PolycubeEdgeOrientation.
+std::vector<std::array<int, 2>> polycube_face_turnings(const TriMesh& surface, const Labeling& labeling,
+                                                       const Eigen::MatrixX3d& V);
+
+}  // namespace polyskel::polycut

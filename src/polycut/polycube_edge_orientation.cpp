@@ -1,0 +1,301 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "polyskel/polycut/polycube_edge_orientation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <unordered_map>
+#include <utility>
+
+#include "polycut/detail/polycube_charts.h"
+
+namespace polyskel::polycut {
+
+namespace {
+
+/// One PolyCube edge on a face's boundary walk: `direction` +1 when the walk (face on the left)
+/// goes from the edge's first corner to its last.
+struct FaceStep {
+  int edge = 0;
+  int direction = 1;
+};
+
+/// The boundary walks of every chart as sequences of PolyCube edges.
+struct FaceCycles {
+  std::vector<std::vector<std::vector<FaceStep>>> loops;  ///< per chart, per boundary loop
+  std::vector<int> expected_turning;                      ///< 4 x Euler characteristic
+  std::vector<char> checkable;                            ///< no loop without a corner
+  std::vector<int> chart_label;
+};
+
+long long half_edge_key(int a, int b, long long n) { return a * n + b; }
+
+/// Follows the boundary half-edges of one chart (chart on the left) into closed loops.
+std::vector<std::vector<std::pair<int, int>>> boundary_loops(std::vector<std::pair<int, int>> half_edges) {
+  std::sort(half_edges.begin(), half_edges.end());
+  std::multimap<int, int> next;
+  for (const auto& [a, b] : half_edges) next.emplace(a, b);
+  std::vector<std::vector<std::pair<int, int>>> loops;
+  while (!next.empty()) {
+    std::vector<std::pair<int, int>> loop;
+    const int start = next.begin()->first;
+    int current = start;
+    while (true) {
+      const auto it = next.find(current);
+      if (it == next.end()) break;  // an open walk (non-manifold chart boundary): stops here
+      loop.emplace_back(current, it->second);
+      current = it->second;
+      next.erase(it);
+      if (current == start) break;
+    }
+    loops.push_back(std::move(loop));
+  }
+  return loops;
+}
+
+FaceCycles face_cycles(const TriMesh& surface, const detail::PolycubeCharts& charts,
+                       const std::vector<PolycubeEdge>& edges) {
+  const long long n = surface.n_vertices();
+  std::unordered_map<long long, int> face_of_half_edge;
+  for (int f = 0; f < surface.n_faces(); ++f)
+    for (int k = 0; k < 3; ++k) face_of_half_edge[half_edge_key(surface.F(f, k), surface.F(f, (k + 1) % 3), n)] = f;
+  std::unordered_map<long long, FaceStep> step_of_half_edge;
+  for (int e = 0; e < static_cast<int>(edges.size()); ++e) {
+    const std::vector<int>& path = edges[static_cast<size_t>(e)].vertices;
+    for (size_t k = 0; k + 1 < path.size(); ++k) {
+      step_of_half_edge[half_edge_key(path[k], path[k + 1], n)] = {e, 1};
+      step_of_half_edge[half_edge_key(path[k + 1], path[k], n)] = {e, -1};
+    }
+  }
+  const int n_charts = charts.n_charts();
+  std::vector<std::vector<std::pair<int, int>>> chart_half_edges(static_cast<size_t>(n_charts));
+  std::vector<std::set<int>> chart_vertices(static_cast<size_t>(n_charts));
+  std::vector<std::set<std::pair<int, int>>> chart_edges(static_cast<size_t>(n_charts));
+  std::vector<int> chart_faces(static_cast<size_t>(n_charts), 0);
+  for (int f = 0; f < surface.n_faces(); ++f) {
+    const auto c = static_cast<size_t>(charts.chart_of_face(f));
+    ++chart_faces[c];
+    for (int k = 0; k < 3; ++k) {
+      const int a = surface.F(f, k), b = surface.F(f, (k + 1) % 3);
+      chart_vertices[c].insert(a);
+      chart_edges[c].insert(std::minmax(a, b));
+      const auto across = face_of_half_edge.find(half_edge_key(b, a, n));
+      if (across != face_of_half_edge.end() && charts.chart_of_face(across->second) != static_cast<int>(c))
+        chart_half_edges[c].emplace_back(a, b);
+    }
+  }
+  FaceCycles cycles;
+  cycles.loops.resize(static_cast<size_t>(n_charts));
+  cycles.expected_turning.resize(static_cast<size_t>(n_charts));
+  cycles.checkable.assign(static_cast<size_t>(n_charts), 1);
+  cycles.chart_label = charts.chart_label;
+  for (size_t c = 0; c < static_cast<size_t>(n_charts); ++c) {
+    const int euler = static_cast<int>(chart_vertices[c].size()) - static_cast<int>(chart_edges[c].size()) + chart_faces[c];
+    cycles.expected_turning[c] = 4 * euler;
+    for (const auto& loop : boundary_loops(chart_half_edges[c])) {
+      std::vector<FaceStep> steps;
+      for (const auto& [a, b] : loop) {
+        const auto it = step_of_half_edge.find(half_edge_key(a, b, n));
+        if (it == step_of_half_edge.end()) {  // a loop without corners: no PolyCube edge to orient
+          cycles.checkable[c] = 0;
+          steps.clear();
+          break;
+        }
+        if (steps.empty() || steps.back().edge != it->second.edge) steps.push_back(it->second);
+      }
+      // The walk may have started inside an edge: merge its two ends.
+      if (steps.size() > 1 && steps.front().edge == steps.back().edge) steps.pop_back();
+      if (!steps.empty()) cycles.loops[c].push_back(std::move(steps));
+    }
+  }
+  return cycles;
+}
+
+/// Turning numbers and corner angles of every face under the edge signs.
+struct TurningState {
+  std::vector<int> turning;
+  int badness = 0;     ///< wrong quarter turns / 2 over all faces + extra reflex angles at corners
+  int n_bad_faces = 0;
+  int n_bad_corners = 0;
+};
+
+TurningState evaluate_turning(const FaceCycles& cycles, const std::vector<PolycubeEdge>& edges, const std::vector<int>& sign) {
+  TurningState state;
+  state.turning.assign(cycles.loops.size(), 0);
+  std::map<int, int> reflex_at_corner;
+  for (size_t c = 0; c < cycles.loops.size(); ++c) {
+    const std::array<int, 2> uv = detail::chart_plane_axes(cycles.chart_label[c]);
+    int turning = 0, reversals = 0;
+    for (const std::vector<FaceStep>& loop : cycles.loops[c]) {
+      auto direction = [&](const FaceStep& s) {  // 2D direction of the step in the face's (u, v)
+        const PolycubeEdge& e = edges[static_cast<size_t>(s.edge)];
+        const int d = s.direction * sign[static_cast<size_t>(s.edge)];
+        return std::array<int, 2>{e.axis == uv[0] ? d : 0, e.axis == uv[1] ? d : 0};
+      };
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const FaceStep& previous = loop[(i + loop.size() - 1) % loop.size()];
+        const std::array<int, 2> a = direction(previous), b = direction(loop[i]);
+        const int turn = a[0] * b[1] - a[1] * b[0];
+        turning += turn;
+        if (a[0] * b[0] + a[1] * b[1] < 0) ++reversals;  // the walk doubles back: never embedded
+        if (turn < 0) {
+          const PolycubeEdge& e = edges[static_cast<size_t>(previous.edge)];
+          ++reflex_at_corner[previous.direction > 0 ? e.vertices.back() : e.vertices.front()];
+        }
+      }
+    }
+    state.turning[c] = turning;
+    if (!cycles.checkable[c]) continue;
+    const int wrong = std::abs(turning - cycles.expected_turning[c]) / 2 + 2 * reversals;
+    state.badness += wrong;
+    state.n_bad_faces += wrong > 0 ? 1 : 0;
+  }
+  for (const auto& [corner, n_reflex] : reflex_at_corner)
+    if (n_reflex > 1) {
+      state.badness += n_reflex - 1;
+      ++state.n_bad_corners;
+    }
+  return state;
+}
+
+double edge_length(const TriMesh& surface, const PolycubeEdge& e) {
+  double length = 0.0;
+  for (size_t k = 0; k + 1 < e.vertices.size(); ++k)
+    length += (surface.vertex(e.vertices[k + 1]) - surface.vertex(e.vertices[k])).norm();
+  return length;
+}
+
+}  // namespace
+
+std::vector<PolycubeEdge> polycube_edges(const TriMesh& surface, const Labeling& labeling) {
+  const detail::PolycubeCharts charts = detail::analyse_polycube_charts(surface.F, surface.n_vertices(), labeling);
+  std::vector<PolycubeEdge> edges;
+  for (detail::PolycubeChain& chain : detail::polycube_chains(surface.F, surface.n_vertices(), charts)) {
+    PolycubeEdge e;
+    e.charts = chain.charts;
+    e.axis = 3 - label_axis(charts.chart_label[static_cast<size_t>(chain.charts[0])]) -
+             label_axis(charts.chart_label[static_cast<size_t>(chain.charts[1])]);
+    e.first_plane = charts.vertex_plane(chain.vertices.front(), e.axis);
+    e.last_plane = charts.vertex_plane(chain.vertices.back(), e.axis);
+    e.vertices = std::move(chain.vertices);
+    edges.push_back(std::move(e));
+  }
+  return edges;
+}
+
+PolycubeEdgeOrientation orient_polycube_edges(const TriMesh& surface, const Labeling& labeling,
+                                              const std::vector<PolycubeEdge>& edges,
+                                              const std::vector<int>& preferred_sign,
+                                              const Eigen::VectorXd& plane_coordinates) {
+  const detail::PolycubeCharts charts = detail::analyse_polycube_charts(surface.F, surface.n_vertices(), labeling);
+  const FaceCycles cycles = face_cycles(surface, charts, edges);
+  // One unknown per unordered pair of end planes: order[pair] = +1 when the higher-numbered plane
+  // is above the lower one. Edges between the same two planes share it.
+  std::map<std::pair<int, int>, int> pair_index;
+  std::vector<std::pair<int, int>> pairs;
+  std::vector<int> pair_of_edge(edges.size(), -1);
+  std::vector<double> vote;
+  for (size_t e = 0; e < edges.size(); ++e) {
+    const int p = edges[e].first_plane, q = edges[e].last_plane;
+    if (p < 0 || q < 0 || p == q) continue;
+    const auto [it, added] = pair_index.emplace(std::minmax(p, q), static_cast<int>(pairs.size()));
+    if (added) {
+      pairs.push_back(std::minmax(p, q));
+      vote.push_back(0.0);
+    }
+    pair_of_edge[e] = it->second;
+    vote[static_cast<size_t>(it->second)] += (p < q ? 1.0 : -1.0) * preferred_sign[e] * edge_length(surface, edges[e]);
+  }
+  std::vector<int> order(pairs.size(), 1);
+  std::vector<double> separation(pairs.size(), 0.0);
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    separation[i] = plane_coordinates(pairs[i].second) - plane_coordinates(pairs[i].first);
+    order[i] = vote[i] != 0.0 ? (vote[i] > 0.0 ? 1 : -1) : (separation[i] < 0.0 ? -1 : 1);
+  }
+  auto edge_signs = [&](const std::vector<int>& o) {
+    std::vector<int> sign(edges.size(), 0);
+    for (size_t e = 0; e < edges.size(); ++e)
+      if (pair_of_edge[e] >= 0)
+        sign[e] = o[static_cast<size_t>(pair_of_edge[e])] * (edges[e].first_plane < edges[e].last_plane ? 1 : -1);
+    return sign;
+  };
+  // Cost of a pair's order: how far its planes must move, and how much preference it overrules.
+  auto cost = [&](size_t i, int o) {
+    double c = 0.0;
+    if (o * separation[i] < 0.0) c += std::abs(separation[i]);
+    if (o * vote[i] < 0.0) c += std::abs(vote[i]);
+    return c;
+  };
+  PolycubeEdgeOrientation result;
+  TurningState state = evaluate_turning(cycles, edges, edge_signs(order));
+  result.n_bad_faces_before = state.n_bad_faces;
+  result.n_bad_corners_before = state.n_bad_corners;
+  const std::vector<int> initial = order;
+  for (size_t iteration = 0; state.badness > 0 && iteration < 4 * pairs.size(); ++iteration) {
+    // Candidates: the pairs of the edges bounding a wrong face or meeting at a wrong corner.
+    std::set<int> candidates;
+    for (size_t e = 0; e < edges.size(); ++e) {
+      if (pair_of_edge[e] < 0) continue;
+      for (int c : edges[e].charts) {
+        const auto cu = static_cast<size_t>(c);
+        if (cycles.checkable[cu] && state.turning[cu] != cycles.expected_turning[cu]) candidates.insert(pair_of_edge[e]);
+      }
+    }
+    if (state.n_bad_corners > 0)  // corner defects: any pair may be involved, try them all
+      for (size_t i = 0; i < pairs.size(); ++i) candidates.insert(static_cast<int>(i));
+    const std::vector<int> list(candidates.begin(), candidates.end());
+    std::vector<int> best_flip;
+    int best_badness = state.badness;
+    double best_cost = 0.0;
+    auto try_flip = [&](const std::vector<int>& flip) {
+      std::vector<int> trial = order;
+      double c = 0.0;
+      for (int i : flip) {
+        trial[static_cast<size_t>(i)] = -trial[static_cast<size_t>(i)];
+        c += cost(static_cast<size_t>(i), trial[static_cast<size_t>(i)]);
+      }
+      const int badness = evaluate_turning(cycles, edges, edge_signs(trial)).badness;
+      if (badness < best_badness || (badness == best_badness && !best_flip.empty() && c < best_cost)) {
+        best_badness = badness;
+        best_cost = c;
+        best_flip = flip;
+      }
+    };
+    for (int i : list) try_flip({i});
+    if (best_flip.empty() && list.size() <= 64)
+      for (size_t a = 0; a < list.size(); ++a)
+        for (size_t b = a + 1; b < list.size(); ++b) try_flip({list[a], list[b]});
+    if (best_flip.empty()) break;  // no single or double flip helps: leave the rest
+    for (int i : best_flip) order[static_cast<size_t>(i)] = -order[static_cast<size_t>(i)];
+    state = evaluate_turning(cycles, edges, edge_signs(order));
+  }
+  for (size_t i = 0; i < order.size(); ++i) result.n_pairs_flipped += order[i] != initial[i] ? 1 : 0;
+  result.sign = edge_signs(order);
+  result.face_turning = state.turning;
+  result.face_expected_turning = cycles.expected_turning;
+  for (size_t c = 0; c < cycles.checkable.size(); ++c)
+    if (!cycles.checkable[c]) result.face_expected_turning[c] = state.turning[c];
+  result.n_bad_faces = state.n_bad_faces;
+  result.n_bad_corners = state.n_bad_corners;
+  return result;
+}
+
+std::vector<std::array<int, 2>> polycube_face_turnings(const TriMesh& surface, const Labeling& labeling,
+                                                       const Eigen::MatrixX3d& V) {
+  const detail::PolycubeCharts charts = detail::analyse_polycube_charts(surface.F, surface.n_vertices(), labeling);
+  const std::vector<PolycubeEdge> edges = polycube_edges(surface, labeling);
+  const FaceCycles cycles = face_cycles(surface, charts, edges);
+  std::vector<int> sign(edges.size(), 0);
+  for (size_t e = 0; e < edges.size(); ++e) {
+    const double d = V(edges[e].vertices.back(), edges[e].axis) - V(edges[e].vertices.front(), edges[e].axis);
+    sign[e] = d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
+  }
+  const TurningState state = evaluate_turning(cycles, edges, sign);
+  std::vector<std::array<int, 2>> turnings(cycles.loops.size());
+  for (size_t c = 0; c < turnings.size(); ++c)
+    turnings[c] = {state.turning[c], cycles.checkable[c] ? cycles.expected_turning[c] : state.turning[c]};
+  return turnings;
+}
+
+}  // namespace polyskel::polycut
