@@ -23,6 +23,7 @@ namespace polyskel::polycut {
 
 void SurfaceMapOptions::validate() const {
   if (max_untangle_sweeps < 0) throw InvalidInputError("SurfaceMapOptions.max_untangle_sweeps must be >= 0");
+  if (untangling_rings < 0) throw InvalidInputError("SurfaceMapOptions.untangling_rings must be >= 0");
 }
 
 namespace {
@@ -191,18 +192,51 @@ detail::FoldoverFreeStats improve_surface_map(const TriMesh& surface, const Labe
   };
   const Eigen::MatrixX3d initial = P;
   std::vector<char> frozen(static_cast<size_t>(P.rows()), 0);
-  // Phase 0, the folded charts alone: cheap (small charts), so it can afford the patience that
-  // untangling into a concave face needs.
-  const std::vector<int> initial_flips = chart_flips(P);
+  // Phase 0, the folds alone, with the patience that untangling into a concave face needs: first
+  // the vertices within a few rings of the flipped triangles (cheap on large charts), then the
+  // whole charts still folded.
+  const int n_flipped_initially = [&] {
+    int n = 0;
+    for (int c : chart_flips(P)) n += c;
+    return n;
+  }();
+  std::vector<char> near_flips(static_cast<size_t>(P.rows()), 0);
   for (int f = 0; f < surface.n_faces(); ++f)
-    if (initial_flips[static_cast<size_t>(charts.chart_of_face(f))] == 0)
-      for (int k = 0; k < 3; ++k) frozen[static_cast<size_t>(surface.F(f, k))] = 1;
-  set_free(false, frozen);
-  const detail::FoldoverFreeStats untangling = detail::optimise_foldover_free(usable, free_mask, P, options.surface_untangling);
-  std::fill(frozen.begin(), frozen.end(), 0);
+    if (!faces_its_label(P, surface.F, labeling, f))
+      for (int k = 0; k < 3; ++k) near_flips[static_cast<size_t>(surface.F(f, k))] = 1;
+  const std::vector<int> initial_flips = chart_flips(P);
+  for (int ring = 0; ring < options.untangling_rings; ++ring) {
+    std::vector<char> grown = near_flips;
+    for (int f = 0; f < surface.n_faces(); ++f) {
+      if (initial_flips[static_cast<size_t>(charts.chart_of_face(f))] == 0) continue;
+      bool touches = false;
+      for (int k = 0; k < 3; ++k) touches = touches || near_flips[static_cast<size_t>(surface.F(f, k))];
+      if (touches)
+        for (int k = 0; k < 3; ++k) grown[static_cast<size_t>(surface.F(f, k))] = 1;
+    }
+    near_flips = std::move(grown);
+  }
+  detail::FoldoverFreeStats untangling;
+  if (n_flipped_initially > 0) {
+    for (size_t v = 0; v < frozen.size(); ++v) frozen[v] = near_flips[v] ? 0 : 1;
+    set_free(false, frozen);
+    untangling = detail::optimise_foldover_free(usable, free_mask, P, options.surface_untangling);
+    const std::vector<int> still_folded = chart_flips(P);
+    std::fill(frozen.begin(), frozen.end(), 0);
+    for (int f = 0; f < surface.n_faces(); ++f)
+      if (still_folded[static_cast<size_t>(charts.chart_of_face(f))] == 0)
+        for (int k = 0; k < 3; ++k) frozen[static_cast<size_t>(surface.F(f, k))] = 1;
+    set_free(false, frozen);
+    const detail::FoldoverFreeStats whole = detail::optimise_foldover_free(usable, free_mask, P, options.surface_untangling);
+    untangling.n_outer_iterations += whole.n_outer_iterations;
+    untangling.n_evaluations += whole.n_evaluations;
+    logger().debug("surface map untangling: {} flipped -> {} near the flips -> {} on whole charts", n_flipped_initially,
+                   untangling.n_inverted_after, whole.n_inverted_after);
+    std::fill(frozen.begin(), frozen.end(), 0);
+  }
   set_free(false, frozen);
   detail::FoldoverFreeStats stats = detail::optimise_foldover_free(usable, free_mask, P, options.surface_energy);
-  stats.n_inverted_before = untangling.n_inverted_before;
+  stats.n_inverted_before = n_flipped_initially;
   stats.n_outer_iterations += untangling.n_outer_iterations;
   stats.n_evaluations += untangling.n_evaluations;
   const std::vector<int> flips = chart_flips(P);

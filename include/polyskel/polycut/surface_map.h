@@ -30,10 +30,12 @@ struct SurfaceMapOptions {
   bool slide_on_edges = true;
   /// Surface: shape (conformal) term dominant, as for parameterisations.
   MapEnergyOptions surface_energy{.theta = 0.1};
-  /// First, the charts the initial embedding folded are untangled alone (the others stay), with
+  /// First, the folds of the initial embedding are untangled alone (the rest stays), with
   /// more patience: bimba (c = 4) needs 136 eps updates, with long stretches where the number of
   /// flips does not fall while the smallest determinant still grows. Ours.
   MapEnergyOptions surface_untangling{.theta = 0.1, .max_outer_iterations = 300, .stall_iterations = 60};
+  /// Rings of triangles around the flipped ones that the first untangling pass may move.
+  int untangling_rings = 4;
   /// Volume: shape and volume terms balanced.
   MapEnergyOptions volume_energy{.theta = 0.5, .max_lbfgs_iterations = 100};
   /// Untangling sweeps for the volume after the surface moved (see PolycubePositioningOptions);
