@@ -106,6 +106,12 @@ FaceCycles face_cycles(const TriMesh& surface, const detail::PolycubeCharts& cha
       }
       // The walk may have started inside an edge: merge its two ends.
       if (steps.size() > 1 && steps.front().edge == steps.back().edge) steps.pop_back();
+      // A zero-length edge has no direction to orient: its faces cannot be embedded whatever the
+      // signs, and counting them would make the repair compensate elsewhere.
+      for (const FaceStep& step : steps) {
+        const PolycubeEdge& e = edges[static_cast<size_t>(step.edge)];
+        if (e.first_plane < 0 || e.first_plane == e.last_plane) cycles.checkable[c] = 0;
+      }
       if (!steps.empty()) cycles.loops[c].push_back(std::move(steps));
     }
   }

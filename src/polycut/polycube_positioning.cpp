@@ -162,6 +162,11 @@ PolycubePositioningResult position_polycube(const TriMesh& surface, const TetMes
     // The hard solve does not order the planes: a small face can come out mirrored (its two
     // bounding planes swapped), which no embedding of its chart can repair.
     const std::vector<PolycubeEdge> edges = polycube_edges(surface, labeling);
+    for (const PolycubeEdge& e : edges)
+      if (e.first_plane >= 0 && e.first_plane == e.last_plane)
+        logger().warn("the PolyCube edge between charts {} and {} starts and ends on one plane (both corners touch "
+                      "charts of plane {}): it has zero length, no embedding of its faces exists",
+                      e.charts[0], e.charts[1], e.first_plane);
     const PolycubeEdgeOrientation orientation = orient_polycube_edges(
         surface, labeling, edges, edge_signs_read_on(surface, charts, edges, soft), plane_coordinates);
     result.n_faces_misturned = orientation.n_bad_faces_before;

@@ -48,7 +48,8 @@ struct PolycubeEdgeOrientation {
   std::vector<int> sign;
   /// Per chart: quarter turns of its face polygon under `sign`, and the value of an embedded
   /// face (4 x the chart's Euler characteristic). Charts with a boundary loop without corners
-  /// count as satisfied (nothing to orient).
+  /// or a zero-length edge count as satisfied (nothing to orient; the latter cannot be embedded
+  /// at all, a defect of the labelling).
   std::vector<int> face_turning, face_expected_turning;
   int n_bad_faces_before = 0;    ///< faces whose turning was wrong under the preferred signs
   int n_bad_faces = 0;           ///< ... left after the repair
