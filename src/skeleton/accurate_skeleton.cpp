@@ -13,6 +13,7 @@
 #include <queue>
 #include <unordered_map>
 
+#include "detail/accurate_slices.h"
 #include "detail/solid_probe.h"
 #include "polyskel/core/error.h"
 #include "polyskel/geometry/topology_report.h"
@@ -132,23 +133,11 @@ struct ViewData {
   long long sls = 0, kept = 0, unique = 0, free = 0;
 };
 
-ViewData analyse_view(const TriMesh& shape, const OrthoCamera& cam, int view, const AccurateSkeletonOptions& o) {
-  // Coverage and Phi from every crossing depth: layers closer in depth than phi_merge_px
-  // pixels count as one sheet (see the header).
-  const std::vector<std::vector<float>> layers = render::render_depth_layers(shape, cam);
-  render::RasterBuffers buf;
-  buf.coverage = render::MaskImage(cam.width, cam.height, 0);
-  buf.layers = render::LayerImage(cam.width, cam.height, 0);
-  const float merge = static_cast<float>(o.phi_merge_px * cam.pixel_size);
-  for (std::size_t i = 0; i < layers.size(); ++i) {
-    const std::vector<float>& d = layers[i];
-    if (d.empty()) continue;
-    buf.coverage.pixels[i] = 1;
-    int sheets = 1;
-    for (std::size_t k = 1; k < d.size(); ++k) sheets += (d[k] - d[k - 1] > merge) ? 1 : 0;
-    buf.layers.pixels[i] = static_cast<std::uint16_t>(std::min(sheets, 65535));
-  }
-  const ContourSymmetry sym = contour_symmetry(buf.coverage, buf.layers, o.symmetry);
+ViewData analyse_view(const detail::RowSlices& slices, const OrthoCamera& cam, int view, const AccurateSkeletonOptions& o) {
+  // Coverage and Phi from the row cross-sections: crossings closer in depth than
+  // phi_merge_px pixels count as one sheet (see the header).
+  const detail::RowSlices::View buf = slices.render(cam, o.phi_merge_px);
+  const ContourSymmetry sym = contour_symmetry(buf.coverage, buf.sheets, o.symmetry);
   ViewData out;
   out.sls = static_cast<long long>(sym.points.size());
   out.kept = static_cast<long long>(sym.count_kept());
@@ -925,6 +914,7 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
     const std::vector<OrthoCamera> cams = rotation_sequence(e, center, pixel, o.resolution, o.step_deg, n_views);
     AccurateSkeletonOptions so = o;
     so.matching.first_link_px = std::max(so.matching.delta_px, rho / pixel * o.step_deg * M_PI / 180.0 + so.matching.delta_px);
+    const detail::RowSlices slices(shape, cams.front());
     std::vector<RowSample> samples;
     std::vector<CloudPoint> seq_cloud;
     int used = 0;
@@ -933,7 +923,7 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
       const int end = std::min(n_views, start + o.stop_block);
       std::vector<ViewData> data(static_cast<std::size_t>(end - start));
       tbb::parallel_for(start, end, [&](int k) {
-        data[static_cast<std::size_t>(k - start)] = analyse_view(shape, cams[static_cast<std::size_t>(k)], k, o);
+        data[static_cast<std::size_t>(k - start)] = analyse_view(slices, cams[static_cast<std::size_t>(k)], k, o);
       });
       for (ViewData& d : data) {
         result.stats.symmetry_points += d.sls;

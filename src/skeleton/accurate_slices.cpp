@@ -1,0 +1,140 @@
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "detail/accurate_slices.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+#include "polyskel/core/error.h"
+
+namespace polyskel::skeleton::detail {
+
+namespace {
+
+// Height of image row y's plane above the centre, in pixels (row centres at y + 1/2).
+double row_height(int y, int height) { return 0.5 * height - (y + 0.5); }
+
+// Image rows whose plane cuts a triangle with heights in [lo, hi]: lo < plane <= hi.
+void rows_cut(double lo, double hi, int height, int& first, int& last) {
+  first = std::max(0, static_cast<int>(std::floor(0.5 * height - 0.5 - hi)));
+  last = std::min(height - 1, static_cast<int>(std::ceil(0.5 * height - 0.5 - lo)));
+}
+
+}  // namespace
+
+RowSlices::RowSlices(const TriMesh& mesh, const render::OrthoCamera& camera) : slicing_(camera) {
+  if (mesh.n_faces() > 0 && (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= mesh.n_vertices()))
+    throw InvalidInputError(fmt::format("row slices: face index out of range [0, {})", mesh.n_vertices()));
+  const int H = camera.height;
+  const Vec3 up = camera.up();
+  std::vector<Vec3> q(static_cast<std::size_t>(mesh.n_vertices()));
+  std::vector<double> h(q.size());
+  for (int v = 0; v < mesh.n_vertices(); ++v) {
+    q[static_cast<std::size_t>(v)] = (mesh.vertex(v) - camera.center) / camera.pixel_size;
+    h[static_cast<std::size_t>(v)] = up.dot(q[static_cast<std::size_t>(v)]);
+  }
+  // The cut point of edge (i, j) with the plane at height `plane`, from the lower index.
+  const auto cut = [&](int i, int j, double plane) -> Eigen::Vector3f {
+    if (i > j) std::swap(i, j);
+    const double hi = h[static_cast<std::size_t>(i)], hj = h[static_cast<std::size_t>(j)];
+    const double s = (plane - hi) / (hj - hi);
+    const Vec3 p = q[static_cast<std::size_t>(i)] + s * (q[static_cast<std::size_t>(j)] - q[static_cast<std::size_t>(i)]);
+    return p.cast<float>();
+  };
+  // Two passes over the faces (count, then fill): rows in CSR, faces in order.
+  row_start_.assign(static_cast<std::size_t>(H) + 1, 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    std::vector<int> fill;
+    if (pass == 1) {
+      for (int y = 0; y < H; ++y) row_start_[static_cast<std::size_t>(y) + 1] += row_start_[static_cast<std::size_t>(y)];
+      segments_.resize(static_cast<std::size_t>(row_start_.back()));
+      fill.assign(row_start_.begin(), row_start_.end() - 1);
+    }
+    for (int f = 0; f < mesh.n_faces(); ++f) {
+      const std::array<int, 3> v{mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2)};
+      const std::array<double, 3> hv{h[static_cast<std::size_t>(v[0])], h[static_cast<std::size_t>(v[1])],
+                                     h[static_cast<std::size_t>(v[2])]};
+      int first = 0, last = -1;
+      rows_cut(std::min({hv[0], hv[1], hv[2]}), std::max({hv[0], hv[1], hv[2]}), H, first, last);
+      for (int y = first; y <= last; ++y) {
+        const double plane = row_height(y, H);
+        std::array<bool, 3> above{};
+        for (int k = 0; k < 3; ++k) above[static_cast<std::size_t>(k)] = hv[static_cast<std::size_t>(k)] >= plane;
+        if (above[0] == above[1] && above[1] == above[2]) continue;
+        if (pass == 0) {
+          ++row_start_[static_cast<std::size_t>(y) + 1];
+          continue;
+        }
+        // Exactly two edges change side.
+        Eigen::Vector3f ends[2];
+        int n = 0;
+        for (int k = 0; k < 3; ++k) {
+          const int k2 = (k + 1) % 3;
+          if (above[static_cast<std::size_t>(k)] != above[static_cast<std::size_t>(k2)])
+            ends[n++] = cut(v[static_cast<std::size_t>(k)], v[static_cast<std::size_t>(k2)], plane);
+        }
+        segments_[static_cast<std::size_t>(fill[static_cast<std::size_t>(y)]++)] = {ends[0], ends[1]};
+      }
+    }
+  }
+}
+
+RowSlices::View RowSlices::render(const render::OrthoCamera& camera, double merge_px) const {
+  const auto same = [](const Vec3& a, const Vec3& b, double tol) { return (a - b).norm() <= tol; };
+  const double scale = slicing_.pixel_size;
+  if (camera.width != slicing_.width || camera.height != slicing_.height ||
+      std::abs(camera.pixel_size - scale) > 1e-9 * scale || !same(camera.up(), slicing_.up(), 1e-9) ||
+      !same(camera.center, slicing_.center, 1e-9 * scale * std::max(camera.width, camera.height)))
+    throw InvalidInputError("row slices: the camera is not one of the sliced sequence");
+  const int W = camera.width, H = camera.height;
+  View out{render::MaskImage(W, H, 0), render::LayerImage(W, H, 0)};
+  const Eigen::Vector3f right = camera.right().cast<float>();
+  const Eigen::Vector3f toward = camera.view_direction().cast<float>();  // depth = -back . (p - centre)
+  const float half_w = 0.5F * static_cast<float>(W);
+  const float merge = static_cast<float>(merge_px);
+  std::vector<int> count(static_cast<std::size_t>(W) + 1), at(static_cast<std::size_t>(W));
+  std::vector<float> depth;
+  std::vector<std::pair<int, float>> frags;
+  for (int y = 0; y < H; ++y) {
+    frags.clear();
+    for (int k = row_start_[static_cast<std::size_t>(y)]; k < row_start_[static_cast<std::size_t>(y) + 1]; ++k) {
+      const Segment& s = segments_[static_cast<std::size_t>(k)];
+      float u0 = right.dot(s.a) + half_w, u1 = right.dot(s.b) + half_w;
+      float d0 = toward.dot(s.a), d1 = toward.dot(s.b);
+      if (u1 < u0) {
+        std::swap(u0, u1);
+        std::swap(d0, d1);
+      }
+      // Pixel centres x + 1/2 in [u0, u1).
+      const int x0 = std::max(0, static_cast<int>(std::ceil(u0 - 0.5F)));
+      const int x1 = std::min(W - 1, static_cast<int>(std::ceil(u1 - 0.5F)) - 1);
+      if (x0 > x1) continue;
+      const float slope = (d1 - d0) / (u1 - u0);
+      for (int x = x0; x <= x1; ++x) frags.emplace_back(x, d0 + (static_cast<float>(x) + 0.5F - u0) * slope);
+    }
+    if (frags.empty()) continue;
+    // Counting sort by column, then each column's depths in order.
+    std::fill(count.begin(), count.end(), 0);
+    for (const auto& [x, d] : frags) ++count[static_cast<std::size_t>(x) + 1];
+    for (int x = 0; x < W; ++x) count[static_cast<std::size_t>(x) + 1] += count[static_cast<std::size_t>(x)];
+    depth.resize(frags.size());
+    std::copy(count.begin(), count.end() - 1, at.begin());
+    for (const auto& [x, d] : frags) depth[static_cast<std::size_t>(at[static_cast<std::size_t>(x)]++)] = d;
+    for (int x = 0; x < W; ++x) {
+      const auto first = depth.begin() + count[static_cast<std::size_t>(x)], last = depth.begin() + count[static_cast<std::size_t>(x) + 1];
+      if (first == last) continue;
+      std::sort(first, last);
+      int sheets = 1;
+      for (auto it = first + 1; it != last; ++it) sheets += (*it - *(it - 1) > merge) ? 1 : 0;
+      const std::size_t i = out.coverage.index(x, y);
+      out.coverage.pixels[i] = 1;
+      out.sheets.pixels[i] = static_cast<std::uint16_t>(std::min(sheets, 65535));
+    }
+  }
+  return out;
+}
+
+}  // namespace polyskel::skeleton::detail
