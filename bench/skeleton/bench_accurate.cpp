@@ -7,7 +7,7 @@
 //
 // usage: polyskel_bench_accurate [OUTDIR] [--no-cgal] [--only NAME] [--variant coarse|fine|noisy] [--method accurate|naive]
 //        [--resolution N] [--step DEG] [--sweep DEG] [--sequences K] [--no-stop] [--stop-block N] [--stop-fraction F] [--gap-length X]
-//        [--smoothing N]
+//        [--smoothing N] [--threads N]
 
 #include <fmt/format.h>
 
@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "polyskel/core/parallel.h"
 #include "polyskel/core/timer.h"
 #include "polyskel/io/write_mesh.h"
 #include "polyskel/skeleton/perceptual_skeleton.h"
@@ -100,6 +101,7 @@ int main(int argc, char** argv) {
   std::string only, method = "accurate";
   skeleton::AccurateSkeletonOptions acc;
   std::vector<std::string> variants{"coarse", "fine", "noisy"};
+  int threads = 0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-cgal")) use_cgal = false;
     else if (!std::strcmp(argv[i], "--only") && i + 1 < argc) only = argv[++i];
@@ -116,8 +118,10 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--stop-block") && i + 1 < argc) acc.stop_block = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--sweep") && i + 1 < argc) acc.sweep_deg = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--smoothing-px") && i + 1 < argc) acc.symmetry.smoothing_px = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) threads = std::atoi(argv[++i]);
     else out = argv[i];
   }
+  const ThreadLimit limit(threads);  // 1: CPU time without the idle workers' spinning
   std::filesystem::create_directories(out);
   (void)use_cgal;
   fmt::print("{:<16} {:>6} | {:>8} {:>7} {:>7} {:>5} {:>4} {:>4} {:>5} | {:>8} {:>7} {:>7} {:>5} | {:>6}\n", "mesh", "faces",

@@ -23,6 +23,12 @@ void rows_cut(double lo, double hi, int height, int& first, int& last) {
   last = std::min(height - 1, static_cast<int>(std::ceil(0.5 * height - 0.5 - lo)));
 }
 
+// ceil() as an int without the libm call (no rounding instruction on baseline x86-64).
+inline int ceil_int(float v) {
+  const int i = static_cast<int>(v);
+  return i + (v > static_cast<float>(i) ? 1 : 0);
+}
+
 }  // namespace
 
 RowSlices::RowSlices(const TriMesh& mesh, const render::OrthoCamera& camera) : slicing_(camera) {
@@ -109,8 +115,8 @@ RowSlices::View RowSlices::render(const render::OrthoCamera& camera, double merg
         std::swap(d0, d1);
       }
       // Pixel centres x + 1/2 in [u0, u1).
-      const int x0 = std::max(0, static_cast<int>(std::ceil(u0 - 0.5F)));
-      const int x1 = std::min(W - 1, static_cast<int>(std::ceil(u1 - 0.5F)) - 1);
+      const int x0 = std::max(0, ceil_int(u0 - 0.5F));
+      const int x1 = std::min(W - 1, ceil_int(u1 - 0.5F) - 1);
       if (x0 > x1) continue;
       const float slope = (d1 - d0) / (u1 - u0);
       for (int x = x0; x <= x1; ++x) frags.emplace_back(x, d0 + (static_cast<float>(x) + 0.5F - u0) * slope);
@@ -126,7 +132,8 @@ RowSlices::View RowSlices::render(const render::OrthoCamera& camera, double merg
     for (int x = 0; x < W; ++x) {
       const auto first = depth.begin() + count[static_cast<std::size_t>(x)], last = depth.begin() + count[static_cast<std::size_t>(x) + 1];
       if (first == last) continue;
-      std::sort(first, last);
+      for (auto it = first + 1; it < last; ++it)  // a few crossings: insertion sort
+        for (auto jt = it; jt > first && *(jt - 1) > *jt; --jt) std::iter_swap(jt - 1, jt);
       int sheets = 1;
       for (auto it = first + 1; it != last; ++it) sheets += (*it - *(it - 1) > merge) ? 1 : 0;
       const std::size_t i = out.coverage.index(x, y);

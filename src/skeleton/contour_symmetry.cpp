@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>
 
 #include "polyskel/core/error.h"
@@ -32,6 +33,13 @@ std::size_t ContourSymmetry::count_kept() const {
 }
 
 namespace {
+
+// floor() as an int without the libm call (x86-64 without SSE4.1 has no rounding instruction;
+// this runs for every chord sample).
+inline int floor_int(double v) {
+  const int i = static_cast<int>(v);
+  return i - (v < i ? 1 : 0);
+}
 
 struct Sample {
   Vector2d p;       // smoothed position
@@ -67,7 +75,7 @@ void append_smoothed(const std::vector<Vector2d>& pts, double sigma, const rende
     const double len = nn.norm();
     nn = len > 0 ? Vector2d(nn / len) : Vector2d(1, 0);
     const Vector2d probe = s[static_cast<std::size_t>(i)] + 1.5 * nn;
-    const int px = static_cast<int>(std::floor(probe.x())), py = static_cast<int>(std::floor(probe.y()));
+    const int px = floor_int(probe.x()), py = floor_int(probe.y());
     votes += mask.at_or(px, py, 0) ? 1 : -1;
     out.push_back({s[static_cast<std::size_t>(i)], nn, contour_id, static_cast<int>(base) + (i + 1) % n});
   }
@@ -78,7 +86,7 @@ void append_smoothed(const std::vector<Vector2d>& pts, double sigma, const rende
 double bilinear(const cv::Mat& img, const Vector2d& q) {
   // Pixel (x, y) has its centre at (x + 0.5, y + 0.5).
   const double fx = q.x() - 0.5, fy = q.y() - 0.5;
-  const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+  const int x0 = floor_int(fx), y0 = floor_int(fy);
   const double tx = fx - x0, ty = fy - y0;
   const auto at = [&](int x, int y) -> double {
     if (x < 0 || y < 0 || x >= img.cols || y >= img.rows) return 0.0;
@@ -99,9 +107,8 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
   const int W = mask.width, H = mask.height;
 
   // Distance transform (image border = background), in pixels between pixel centres.
-  cv::Mat bin(H, W, CV_8U);
-  for (int y = 0; y < H; ++y)
-    for (int x = 0; x < W; ++x) bin.at<std::uint8_t>(y, x) = mask(x, y) ? 255 : 0;
+  // (distanceTransform takes any non-zero pixel as foreground.)
+  const cv::Mat bin(H, W, CV_8U, const_cast<std::uint8_t*>(mask.pixels.data()));
   cv::Mat padded;
   cv::copyMakeBorder(bin, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
   cv::Mat dt_padded, dt;
@@ -123,10 +130,12 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
   double dt_max = 0.0;
   cv::minMaxLoc(dt, nullptr, &dt_max);
   const double cos_max = std::cos(o.max_chord_angle_deg * M_PI / 180.0);
+  const double sin_max = std::sin(o.max_chord_angle_deg * M_PI / 180.0);
   const double max_chord = 2.0 * (dt_max / cos_max + 1.0);
 
-  // Uniform grid over the samples.
-  const double cell = std::max(4.0, std::min(16.0, max_chord / 2.0));
+  // Uniform grid over the samples. Small cells: the search below visits only the cells that
+  // meet a's cone of chords.
+  const double cell = std::max(4.0, std::min(8.0, max_chord / 4.0));
   const int gw = static_cast<int>(std::ceil(W / cell)) + 1, gh = static_cast<int>(std::ceil(H / cell)) + 1;
   std::vector<std::vector<int>> grid(static_cast<std::size_t>(gw) * static_cast<std::size_t>(gh));
   const auto cell_of = [&](const Vector2d& p, int& cx, int& cy) {
@@ -138,12 +147,18 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
     cell_of(samples[static_cast<std::size_t>(i)].p, cx, cy);
     grid[static_cast<std::size_t>(cy) * gw + cx].push_back(i);
   }
+  // Longest contour segment: a root b lies on the segment from a sample, so a cell holds a
+  // root's sample only when the cell grown by this length meets the root's cone.
+  double longest_segment = 0.0;
+  for (const Sample& S : samples)
+    longest_segment = std::max(longest_segment, (samples[static_cast<std::size_t>(S.next)].p - S.p).norm());
+  const double cell_reach = cell * std::sqrt(0.5) + longest_segment;
   const auto inside_chord = [&](const Vector2d& a, const Vector2d& b) {
     const double len = (b - a).norm();
     const int steps = std::max(1, static_cast<int>(std::ceil(len)));
     for (int s = 1; s < steps; ++s) {
       const Vector2d q = a + (b - a) * (static_cast<double>(s) / steps);
-      if (!mask.at_or(static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y())), 0)) return false;
+      if (!mask.at_or(floor_int(q.x()), floor_int(q.y()), 0)) return false;
     }
     return true;
   };
@@ -168,20 +183,38 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
       ridge = std::max(ridge, d);
     }
     const double reach = std::min(max_chord, 2.0 * ((ridge + 2.0) / cos_max + 1.0));
-    const int span = static_cast<int>(std::ceil(reach / cell));
-    int cx = 0, cy = 0;
-    cell_of(A.p, cx, cy);
+    // Cells meeting a's cone of chords (roots are at most `far` away), grown by a segment.
+    const double far = reach + longest_segment;
+    Eigen::AlignedBox2d sector(A.p);
+    sector.extend(A.p + far * Vector2d(cos_max * A.n.x() - sin_max * A.n.y(), sin_max * A.n.x() + cos_max * A.n.y()));
+    sector.extend(A.p + far * Vector2d(cos_max * A.n.x() + sin_max * A.n.y(), -sin_max * A.n.x() + cos_max * A.n.y()));
+    for (const Vector2d& e : {Vector2d(1, 0), Vector2d(-1, 0), Vector2d(0, 1), Vector2d(0, -1)})
+      if (e.dot(A.n) >= cos_max) sector.extend(A.p + far * e);
+    int gx0 = 0, gy0 = 0, gx1 = 0, gy1 = 0;
+    cell_of(sector.min() - Vector2d::Constant(longest_segment), gx0, gy0);
+    cell_of(sector.max() + Vector2d::Constant(longest_segment), gx1, gy1);
     roots.clear();
-    for (int gy = std::max(0, cy - span); gy <= std::min(gh - 1, cy + span); ++gy)
-      for (int gx = std::max(0, cx - span); gx <= std::min(gw - 1, cx + span); ++gx)
+    const double reach2 = reach * reach;
+    for (int gy = gy0; gy <= gy1; ++gy)
+      for (int gx = gx0; gx <= gx1; ++gx) {
+        // Skip cells whose every point is out of reach or outside the cone of chords of a
+        // (|u . n_a| >= cos_max, tested below on each root): bounds over the cell's disc.
+        const Vector2d w = Vector2d((gx + 0.5) * cell, (gy + 0.5) * cell) - A.p;
+        const double wl = w.norm(), nearest = std::max(0.0, wl - cell_reach);
+        if (nearest > reach || w.dot(A.n) + cell_reach < cos_max * nearest) continue;
         for (int j : grid[static_cast<std::size_t>(gy) * gw + gx]) {
           if (j == ia) continue;
           const Sample& B0 = samples[static_cast<std::size_t>(j)];
           const Vector2d d0 = B0.p - A.p;
-          const double l0 = d0.norm();
-          if (l0 < 2.0 || l0 > reach) continue;
-          // Cheap cone test on the segment's first end (with slack for the segment length).
-          if (d0.dot(A.n) < 0.5 * cos_max * l0 || -d0.dot(B0.n) < 0.5 * cos_max * l0) continue;
+          const double l2 = d0.squaredNorm();
+          if (l2 < 4.0 || l2 > reach2) continue;
+          // Cheap cone tests on the segment's first end: a's side exact up to the segment
+          // length (the root is at most that far from B0), b's side with slack (its normal
+          // turns along the segment).
+          const double along = d0.dot(A.n), back = -d0.dot(B0.n);
+          if (along <= 0.0 || back <= 0.0) continue;
+          const double l0 = std::sqrt(l2);
+          if (along < cos_max * l0 - (1.0 + cos_max) * longest_segment || back < 0.5 * cos_max * l0) continue;
           const Sample& B1 = samples[static_cast<std::size_t>(B0.next)];
           const Vector2d d1 = B1.p - A.p;
           const double psi0 = (A.n + B0.n).dot(d0), psi1 = (A.n + B1.n).dot(d1);
@@ -211,6 +244,7 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
           s.thickness_px = thick;
           roots.push_back({score, s});
         }
+      }
     std::sort(roots.begin(), roots.end(), [](const Root& x, const Root& y) {
       return x.score > y.score || (x.score == y.score && (x.s.b.x() < y.s.b.x() || (x.s.b.x() == y.s.b.x() && x.s.b.y() < y.s.b.y())));
     });
@@ -227,7 +261,7 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
   // 2. Eq. 4.4: the chord meets no other SLS point (thickest SLS point per pixel).
   render::FloatImage sls(W, H, 0.0F);
   for (const SymmetryPoint& s : result.points) {
-    const int x = static_cast<int>(std::floor(s.position.x())), y = static_cast<int>(std::floor(s.position.y()));
+    const int x = floor_int(s.position.x()), y = floor_int(s.position.y());
     if (sls.contains(x, y)) sls(x, y) = std::max(sls(x, y), static_cast<float>(s.thickness_px));
   }
   for (SymmetryPoint& s : result.points) {
@@ -237,7 +271,7 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
     int last_x = -1, last_y = -1;
     for (int k = 0; k <= steps && (unique || free); ++k) {
       const Vector2d q = s.a + (s.b - s.a) * (static_cast<double>(k) / steps);
-      const int x = static_cast<int>(std::floor(q.x())), y = static_cast<int>(std::floor(q.y()));
+      const int x = floor_int(q.x()), y = floor_int(q.y());
       if (x == last_x && y == last_y) continue;
       last_x = x;
       last_y = y;
