@@ -88,19 +88,22 @@ RowSlices::RowSlices(const TriMesh& mesh, const render::OrthoCamera& camera) : s
   }
 }
 
-RowSlices::View RowSlices::render(const render::OrthoCamera& camera, double merge_px) const {
+void RowSlices::check_camera(const render::OrthoCamera& camera) const {
   const auto same = [](const Vec3& a, const Vec3& b, double tol) { return (a - b).norm() <= tol; };
   const double scale = slicing_.pixel_size;
   if (camera.width != slicing_.width || camera.height != slicing_.height ||
       std::abs(camera.pixel_size - scale) > 1e-9 * scale || !same(camera.up(), slicing_.up(), 1e-9) ||
       !same(camera.center, slicing_.center, 1e-9 * scale * std::max(camera.width, camera.height)))
     throw InvalidInputError("row slices: the camera is not one of the sliced sequence");
+}
+
+template <class ColumnFn>
+void RowSlices::for_each_column(const render::OrthoCamera& camera, ColumnFn&& column) const {
+  check_camera(camera);
   const int W = camera.width, H = camera.height;
-  View out{render::MaskImage(W, H, 0), render::LayerImage(W, H, 0)};
   const Eigen::Vector3f right = camera.right().cast<float>();
   const Eigen::Vector3f toward = camera.view_direction().cast<float>();  // depth = -back . (p - centre)
   const float half_w = 0.5F * static_cast<float>(W);
-  const float merge = static_cast<float>(merge_px);
   std::vector<int> count(static_cast<std::size_t>(W) + 1), at(static_cast<std::size_t>(W));
   std::vector<float> depth;
   std::vector<std::pair<int, float>> frags;
@@ -130,17 +133,44 @@ RowSlices::View RowSlices::render(const render::OrthoCamera& camera, double merg
     std::copy(count.begin(), count.end() - 1, at.begin());
     for (const auto& [x, d] : frags) depth[static_cast<std::size_t>(at[static_cast<std::size_t>(x)]++)] = d;
     for (int x = 0; x < W; ++x) {
-      const auto first = depth.begin() + count[static_cast<std::size_t>(x)], last = depth.begin() + count[static_cast<std::size_t>(x) + 1];
+      float* first = depth.data() + count[static_cast<std::size_t>(x)];
+      float* last = depth.data() + count[static_cast<std::size_t>(x) + 1];
       if (first == last) continue;
-      for (auto it = first + 1; it < last; ++it)  // a few crossings: insertion sort
-        for (auto jt = it; jt > first && *(jt - 1) > *jt; --jt) std::iter_swap(jt - 1, jt);
-      int sheets = 1;
-      for (auto it = first + 1; it != last; ++it) sheets += (*it - *(it - 1) > merge) ? 1 : 0;
-      const std::size_t i = out.coverage.index(x, y);
-      out.coverage.pixels[i] = 1;
-      out.sheets.pixels[i] = static_cast<std::uint16_t>(std::min(sheets, 65535));
+      for (float* it = first + 1; it < last; ++it)  // a few crossings: insertion sort
+        for (float* jt = it; jt > first && *(jt - 1) > *jt; --jt) std::swap(*(jt - 1), *jt);
+      column(x, y, first, last);
     }
   }
+}
+
+RowSlices::View RowSlices::render(const render::OrthoCamera& camera, double merge_px) const {
+  View out{render::MaskImage(camera.width, camera.height, 0), render::LayerImage(camera.width, camera.height, 0)};
+  const float merge = static_cast<float>(merge_px);
+  for_each_column(camera, [&](int x, int y, const float* first, const float* last) {
+    int sheets = 1;
+    for (const float* it = first + 1; it != last; ++it) sheets += (*it - *(it - 1) > merge) ? 1 : 0;
+    const std::size_t i = out.coverage.index(x, y);
+    out.coverage.pixels[i] = 1;
+    out.sheets.pixels[i] = static_cast<std::uint16_t>(std::min(sheets, 65535));
+  });
+  return out;
+}
+
+RowSlices::Crossings RowSlices::crossings(const render::OrthoCamera& camera) const {
+  // Columns come row by row, left to right: pixel order. Depths to world units
+  // (OrthoCamera::depth).
+  Crossings out;
+  out.start.assign(static_cast<std::size_t>(camera.width) * static_cast<std::size_t>(camera.height) + 1, 0);
+  const float scale = static_cast<float>(camera.pixel_size);
+  std::size_t next = 0;
+  for_each_column(camera, [&](int x, int y, const float* first, const float* last) {
+    const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(camera.width) + static_cast<std::size_t>(x);
+    for (; next < i; ++next) out.start[next + 1] = static_cast<int>(out.depth.size());
+    for (const float* it = first; it != last; ++it) out.depth.push_back(*it * scale);
+    out.start[i + 1] = static_cast<int>(out.depth.size());
+    next = i + 1;
+  });
+  for (; next + 1 < out.start.size(); ++next) out.start[next + 1] = static_cast<int>(out.depth.size());
   return out;
 }
 

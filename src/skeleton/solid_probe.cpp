@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "detail/solid_probe.h"
 
+#include "detail/accurate_slices.h"
+
 #include <algorithm>
 #include <cmath>
 
 #include "polyskel/core/error.h"
-#include "polyskel/render/rasterizer.h"
 
 namespace polyskel::skeleton::detail {
 
@@ -23,11 +24,9 @@ SolidProbe::SolidProbe(const TriMesh& mesh, const Eigen::Matrix3d& axes, int res
   }
   for (Columns& c : views_) {
     c.camera.pixel_size = pixel_;
-    const std::vector<std::vector<float>> layers = render::render_depth_layers(mesh, c.camera);
-    c.start.assign(layers.size() + 1, 0);
-    for (std::size_t i = 0; i < layers.size(); ++i) c.start[i + 1] = c.start[i] + static_cast<int>(layers[i].size());
-    c.depth.reserve(static_cast<std::size_t>(c.start.back()));
-    for (const std::vector<float>& l : layers) c.depth.insert(c.depth.end(), l.begin(), l.end());
+    RowSlices::Crossings crossings = RowSlices(mesh, c.camera).crossings(c.camera);
+    c.start = std::move(crossings.start);
+    c.depth = std::move(crossings.depth);
   }
 }
 

@@ -43,9 +43,23 @@ class RowSlices {
   /// centre, pixel size and image size. @throws InvalidInputError when it does not.
   [[nodiscard]] View render(const render::OrthoCamera& camera, double merge_px) const;
 
+  /// Every crossing of every pixel's ray, sorted by depth (world units, OrthoCamera::depth):
+  /// pixel i's are depth[start[i] .. start[i + 1]). Same camera requirement as render().
+  struct Crossings {
+    std::vector<int> start;
+    std::vector<float> depth;
+  };
+  [[nodiscard]] Crossings crossings(const render::OrthoCamera& camera) const;
+
   [[nodiscard]] std::size_t segment_count() const { return segments_.size(); }
 
  private:
+  void check_camera(const render::OrthoCamera& camera) const;
+  // Calls column(x, y, first, last) for every pixel with crossings, rows top to bottom, with
+  // its crossing depths (pixels, ascending) in [first, last).
+  template <class ColumnFn>
+  void for_each_column(const render::OrthoCamera& camera, ColumnFn&& column) const;
+
   struct Segment {
     Eigen::Vector3f a, b;  // end points relative to the centre, in pixels
   };
