@@ -36,18 +36,22 @@ RowSlices::RowSlices(const TriMesh& mesh, const render::OrthoCamera& camera) : s
     throw InvalidInputError(fmt::format("row slices: face index out of range [0, {})", mesh.n_vertices()));
   const int H = camera.height;
   const Vec3 up = camera.up();
-  std::vector<Vec3> q(static_cast<std::size_t>(mesh.n_vertices()));
+  // Positions in pixels relative to the centre: height along `up`, in-plane (f, g) components.
+  f_ = up.unitOrthogonal();
+  g_ = up.cross(f_);
+  std::vector<Eigen::Vector2d> q(static_cast<std::size_t>(mesh.n_vertices()));
   std::vector<double> h(q.size());
   for (int v = 0; v < mesh.n_vertices(); ++v) {
-    q[static_cast<std::size_t>(v)] = (mesh.vertex(v) - camera.center) / camera.pixel_size;
-    h[static_cast<std::size_t>(v)] = up.dot(q[static_cast<std::size_t>(v)]);
+    const Vec3 p = (mesh.vertex(v) - camera.center) / camera.pixel_size;
+    q[static_cast<std::size_t>(v)] = {f_.dot(p), g_.dot(p)};
+    h[static_cast<std::size_t>(v)] = up.dot(p);
   }
   // The cut point of edge (i, j) with the plane at height `plane`, from the lower index.
-  const auto cut = [&](int i, int j, double plane) -> Eigen::Vector3f {
+  const auto cut = [&](int i, int j, double plane) -> Eigen::Vector2f {
     if (i > j) std::swap(i, j);
     const double hi = h[static_cast<std::size_t>(i)], hj = h[static_cast<std::size_t>(j)];
     const double s = (plane - hi) / (hj - hi);
-    const Vec3 p = q[static_cast<std::size_t>(i)] + s * (q[static_cast<std::size_t>(j)] - q[static_cast<std::size_t>(i)]);
+    const Eigen::Vector2d p = q[static_cast<std::size_t>(i)] + s * (q[static_cast<std::size_t>(j)] - q[static_cast<std::size_t>(i)]);
     return p.cast<float>();
   };
   // Two passes over the faces (count, then fill): rows in CSR, faces in order.
@@ -75,7 +79,7 @@ RowSlices::RowSlices(const TriMesh& mesh, const render::OrthoCamera& camera) : s
           continue;
         }
         // Exactly two edges change side.
-        Eigen::Vector3f ends[2];
+        Eigen::Vector2f ends[2];
         int n = 0;
         for (int k = 0; k < 3; ++k) {
           const int k2 = (k + 1) % 3;
@@ -101,44 +105,62 @@ template <class ColumnFn>
 void RowSlices::for_each_column(const render::OrthoCamera& camera, ColumnFn&& column) const {
   check_camera(camera);
   const int W = camera.width, H = camera.height;
-  const Eigen::Vector3f right = camera.right().cast<float>();
-  const Eigen::Vector3f toward = camera.view_direction().cast<float>();  // depth = -back . (p - centre)
+  const Vec3 right = camera.right(), toward = camera.view_direction();  // depth = -back . (p - centre)
+  const Eigen::Vector2f r(static_cast<float>(right.dot(f_)), static_cast<float>(right.dot(g_)));
+  const Eigen::Vector2f t(static_cast<float>(toward.dot(f_)), static_cast<float>(toward.dot(g_)));
   const float half_w = 0.5F * static_cast<float>(W);
-  std::vector<int> count(static_cast<std::size_t>(W) + 1), at(static_cast<std::size_t>(W));
-  std::vector<float> depth;
-  std::vector<std::pair<int, float>> frags;
+  // Per column of a row, up to kSlots crossings in place; more (rare: folds, thin shells
+  // seen edge-on) spill into a list.
+  constexpr int kSlots = 8;
+  std::vector<float> slot(static_cast<std::size_t>(W) * kSlots);
+  std::vector<int> count(static_cast<std::size_t>(W), 0);
+  std::vector<int> touched;
+  std::vector<std::pair<int, float>> spill;
+  std::vector<float> column_depths;
   for (int y = 0; y < H; ++y) {
-    frags.clear();
+    touched.clear();
+    spill.clear();
     for (int k = row_start_[static_cast<std::size_t>(y)]; k < row_start_[static_cast<std::size_t>(y) + 1]; ++k) {
       const Segment& s = segments_[static_cast<std::size_t>(k)];
-      float u0 = right.dot(s.a) + half_w, u1 = right.dot(s.b) + half_w;
-      float d0 = toward.dot(s.a), d1 = toward.dot(s.b);
+      float u0 = r.dot(s.a) + half_w, u1 = r.dot(s.b) + half_w;
+      const Eigen::Vector2f* a = &s.a;
+      const Eigen::Vector2f* b = &s.b;
       if (u1 < u0) {
         std::swap(u0, u1);
-        std::swap(d0, d1);
+        std::swap(a, b);
       }
       // Pixel centres x + 1/2 in [u0, u1).
       const int x0 = std::max(0, ceil_int(u0 - 0.5F));
       const int x1 = std::min(W - 1, ceil_int(u1 - 0.5F) - 1);
       if (x0 > x1) continue;
-      const float slope = (d1 - d0) / (u1 - u0);
-      for (int x = x0; x <= x1; ++x) frags.emplace_back(x, d0 + (static_cast<float>(x) + 0.5F - u0) * slope);
+      const float d0 = t.dot(*a), slope = (t.dot(*b) - d0) / (u1 - u0);
+      for (int x = x0; x <= x1; ++x) {
+        const float d = d0 + (static_cast<float>(x) + 0.5F - u0) * slope;
+        int& c = count[static_cast<std::size_t>(x)];
+        if (c == 0) touched.push_back(x);
+        if (c < kSlots)
+          slot[static_cast<std::size_t>(x) * kSlots + static_cast<std::size_t>(c)] = d;
+        else
+          spill.emplace_back(x, d);
+        ++c;
+      }
     }
-    if (frags.empty()) continue;
-    // Counting sort by column, then each column's depths in order.
-    std::fill(count.begin(), count.end(), 0);
-    for (const auto& [x, d] : frags) ++count[static_cast<std::size_t>(x) + 1];
-    for (int x = 0; x < W; ++x) count[static_cast<std::size_t>(x) + 1] += count[static_cast<std::size_t>(x)];
-    depth.resize(frags.size());
-    std::copy(count.begin(), count.end() - 1, at.begin());
-    for (const auto& [x, d] : frags) depth[static_cast<std::size_t>(at[static_cast<std::size_t>(x)]++)] = d;
-    for (int x = 0; x < W; ++x) {
-      float* first = depth.data() + count[static_cast<std::size_t>(x)];
-      float* last = depth.data() + count[static_cast<std::size_t>(x) + 1];
-      if (first == last) continue;
+    std::sort(touched.begin(), touched.end());
+    for (int x : touched) {
+      int& c = count[static_cast<std::size_t>(x)];
+      float* first = slot.data() + static_cast<std::size_t>(x) * kSlots;
+      float* last = first + std::min(c, kSlots);
+      if (c > kSlots) {
+        column_depths.assign(first, last);
+        for (const auto& [sx, d] : spill)
+          if (sx == x) column_depths.push_back(d);
+        first = column_depths.data();
+        last = first + column_depths.size();
+      }
       for (float* it = first + 1; it < last; ++it)  // a few crossings: insertion sort
         for (float* jt = it; jt > first && *(jt - 1) > *jt; --jt) std::swap(*(jt - 1), *jt);
       column(x, y, first, last);
+      c = 0;
     }
   }
 }

@@ -106,14 +106,21 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
   ContourSymmetry result;
   const int W = mask.width, H = mask.height;
 
-  // Distance transform (image border = background), in pixels between pixel centres.
-  // (distanceTransform takes any non-zero pixel as foreground.)
+  // Distance transform (image border = background), in pixels between pixel centres, over
+  // the foreground's bounding box with a background ring: the same distances (the nearest
+  // background pixel of an inside pixel is never beyond the ring, clamping it to the ring only
+  // brings it nearer). distanceTransform takes any non-zero pixel as foreground.
   const cv::Mat bin(H, W, CV_8U, const_cast<std::uint8_t*>(mask.pixels.data()));
-  cv::Mat padded;
-  cv::copyMakeBorder(bin, padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
-  cv::Mat dt_padded, dt;
-  cv::distanceTransform(padded, dt_padded, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  dt = dt_padded(cv::Rect(1, 1, W, H));
+  const cv::Rect box = cv::boundingRect(bin);
+  cv::Mat dt = cv::Mat::zeros(H, W, CV_32F);
+  double dt_max = 0.0;
+  if (box.area() > 0) {
+    cv::Mat padded, dt_padded;
+    cv::copyMakeBorder(bin(box), padded, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(0));
+    cv::distanceTransform(padded, dt_padded, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+    dt_padded(cv::Rect(1, 1, box.width, box.height)).copyTo(dt(box));
+    cv::minMaxLoc(dt(box), nullptr, &dt_max);
+  }
 
   std::vector<Sample> samples;
   {
@@ -127,8 +134,6 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
   result.contour_points = static_cast<int>(samples.size());
   if (samples.empty()) return result;
 
-  double dt_max = 0.0;
-  cv::minMaxLoc(dt, nullptr, &dt_max);
   const double cos_max = std::cos(o.max_chord_angle_deg * M_PI / 180.0);
   const double sin_max = std::sin(o.max_chord_angle_deg * M_PI / 180.0);
   const double max_chord = 2.0 * (dt_max / cos_max + 1.0);

@@ -61,9 +61,10 @@ class RowSlices {
   void for_each_column(const render::OrthoCamera& camera, ColumnFn&& column) const;
 
   struct Segment {
-    Eigen::Vector3f a, b;  // end points relative to the centre, in pixels
+    Eigen::Vector2f a, b;  // end points relative to the centre, in pixels, (f, g) components
   };
   render::OrthoCamera slicing_;
+  Vec3 f_, g_;  // in-plane axes (up, f, g orthonormal)
   std::vector<int> row_start_;  // row y's segments: segments_[row_start_[y] .. row_start_[y + 1])
   std::vector<Segment> segments_;
 };
