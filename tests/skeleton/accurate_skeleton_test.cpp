@@ -7,6 +7,8 @@
 #include "polyskel/core/error.h"
 #include "polyskel/skeleton/accurate_skeleton.h"
 #include "polyskel/skeleton/perceptual_skeleton.h"
+#include "polyskel/render/rasterizer.h"
+#include "skeleton/detail/accurate_slices.h"
 #include "skeleton/detail/solid_probe.h"
 #include "skeleton/tube_axes.h"
 
@@ -61,6 +63,55 @@ TEST(AccurateSkeleton, TorusAxisIsCentredWithOneLoop) {
   EXPECT_GT(r.stats.cloud_points, 100);
   EXPECT_GT(r.stats.views, 0);
   EXPECT_LE(r.stats.views, 3 * 60);
+}
+
+TEST(AccurateSkeleton, RowSlicesSeeWhatTheRasterizerSees) {
+  // The cross-sections of a rotation sequence give the crossings of every pixel's ray: on a
+  // closed mesh an even number, and the rasterizer's depth lists except at a few pixel
+  // centres on an edge (the rasterizer snaps vertices to 1/256 pixel, which also moves the
+  // depth of faces seen at a grazing angle).
+  const auto tubes = test::axis_tubes();
+  const TriMesh m = test::axis_tube_mesh(tubes[1], false);  // trefoil, ~3K faces
+  const auto cams = rotation_sequence(Vec3(0.3, 0.2, 1.0).normalized(), Vec3(0.05, -0.02, 0.0), 0.06, 128, 30.0, 6);
+  const detail::RowSlices slices(m, cams[0]);
+  EXPECT_GT(slices.segment_count(), 1000U);
+  for (const auto& cam : cams) {
+    const auto layers = render::render_depth_layers(m, cam);
+    const detail::RowSlices::Crossings crossings = slices.crossings(cam);
+    const detail::RowSlices::View view = slices.render(cam, 0.0);
+    ASSERT_EQ(crossings.start.size(), layers.size() + 1);
+    int covered = 0, differ = 0, odd = 0;
+    for (std::size_t i = 0; i < layers.size(); ++i) {
+      const int n = crossings.start[i + 1] - crossings.start[i];
+      covered += n > 0 ? 1 : 0;
+      odd += n % 2;
+      EXPECT_EQ(view.coverage.pixels[i], n > 0 ? 1 : 0);
+      EXPECT_EQ(view.sheets.pixels[i], n);  // merge 0: every crossing is a sheet
+      if (n != static_cast<int>(layers[i].size())) {
+        ++differ;
+        continue;
+      }
+      for (int k = 0; k < n; ++k)
+        EXPECT_NEAR(crossings.depth[static_cast<std::size_t>(crossings.start[i] + k)], layers[i][static_cast<std::size_t>(k)], 0.5 * cam.pixel_size);
+    }
+    EXPECT_GT(covered, 1000);
+    EXPECT_EQ(odd, 0);
+    EXPECT_LE(differ, covered / 200);
+  }
+  // Sheets merged: the two walls of a strand seen across (0.7 = 12 pixels apart) are one.
+  const detail::RowSlices::View merged = slices.render(cams[0], 12.0);
+  const detail::RowSlices::Crossings all = slices.crossings(cams[0]);
+  int fewer = 0;
+  for (std::size_t i = 0; i < merged.sheets.pixels.size(); ++i) {
+    const int n = all.start[i + 1] - all.start[i];
+    EXPECT_EQ(merged.sheets.pixels[i] > 0, n > 0);
+    EXPECT_LE(merged.sheets.pixels[i], n);
+    fewer += merged.sheets.pixels[i] < n ? 1 : 0;
+  }
+  EXPECT_GT(fewer, 1000);
+  // Another sequence's camera does not see these sections.
+  const auto other = rotation_sequence(Vec3(1, 0, 0), Vec3::Zero(), 0.06, 128, 30.0, 1);
+  EXPECT_THROW(static_cast<void>(slices.render(other[0], 0.0)), InvalidInputError);
 }
 
 TEST(AccurateSkeleton, SolidProbeTellsTheInsideOfATorus) {
