@@ -545,6 +545,7 @@ struct CurveJoiner {
   const AccurateSkeletonOptions& o;
   const ShapeConstraints& shape;
   double spacing;
+  double pixel;
 
   [[nodiscard]] bool inside(const Vec3& a, const Vec3& b) const {
     return !shape.inside_fraction || shape.inside_fraction(a, b) >= o.join_inside_fraction;
@@ -597,7 +598,8 @@ struct CurveJoiner {
     for (const Cand& c : cand) {
       if (used[static_cast<std::size_t>(c.i)] || used[static_cast<std::size_t>(c.j)]) continue;
       const Leaf &A = leaves[static_cast<std::size_t>(c.i)], &B = leaves[static_cast<std::size_t>(c.j)];
-      const std::vector<Vec3> curve = gap_curve(A, B, c.d);
+      std::vector<Vec3> curve = gap_curve(A, B, c.d);
+      centre_in_section(w.x(A.node), curve, w.x(B.node), std::max(w.r(A.node), w.r(B.node)));
       std::vector<Vec3> polyline{w.x(A.node)};
       polyline.insert(polyline.end(), curve.begin(), curve.end());
       polyline.push_back(w.x(B.node));
@@ -607,6 +609,40 @@ struct CurveJoiner {
       ++gaps;
     }
     return gaps;
+  }
+
+  // Moves the interior points of the curve a -> curve -> b to the middle of the shape's
+  // cross-section: per point, the distances to the boundary along 8 directions around the
+  // curve's tangent (marching inside tests at `pixel` / 2 steps, up to 3 `radius`); each
+  // opposite pair tells the offset along its direction, the four combined by least squares.
+  // Points whose section does not close within reach are left alone. Two rounds.
+  void centre_in_section(const Vec3& a, std::vector<Vec3>& curve, const Vec3& b, double radius) const {
+    if (!shape.inside || curve.empty()) return;
+    const double step = 0.5 * pixel, reach = 3.0 * radius;
+    for (int round = 0; round < 2; ++round)
+      for (std::size_t k = 0; k < curve.size(); ++k) {
+        const Vec3& prev = k == 0 ? a : curve[k - 1];
+        const Vec3& next = k + 1 == curve.size() ? b : curve[k + 1];
+        const Vec3 t = (next - prev).normalized();
+        const Vec3 u = t.unitOrthogonal(), v = t.cross(u);
+        const Vec3 p = curve[k];
+        if (!shape.inside(p)) continue;
+        const auto boundary = [&](const Vec3& dir) {
+          for (double s = step; s <= reach; s += step)
+            if (!shape.inside(p + s * dir)) return s - 0.5 * step;
+          return -1.0;
+        };
+        Vec3 offset = Vec3::Zero();
+        bool closed = true;
+        for (int i = 0; i < 4 && closed; ++i) {
+          const double angle = i * M_PI / 4.0;
+          const Vec3 dir = std::cos(angle) * u + std::sin(angle) * v;
+          const double plus = boundary(dir), minus = boundary(-dir);
+          closed = plus > 0.0 && minus > 0.0;
+          offset += 0.5 * (plus - minus) * dir;  // sum e e^T over the 4 directions = 2 I
+        }
+        if (closed) curve[k] = p + 0.5 * offset;
+      }
   }
 
   // One cubic per coordinate, least squares over both branch ends parametrised by arclength
@@ -667,7 +703,7 @@ struct CurveJoiner {
   // Components joined by straight bridges, nearest node pairs first (Kruskal on components):
   // through the inside of the shape when a shape test is given, else within
   // bridge_length x thickness.
-  int bridge_components(double pixel) const {
+  int bridge_components() const {
     int n_comp = 0;
     const std::vector<int> label = w.components(&n_comp);
     if (n_comp < 2) return 0;
@@ -828,11 +864,11 @@ SkeletonGraph curves_from_cloud(const Eigen::MatrixX3d& points, const Eigen::Vec
     }
   }
   int pruned = prune_short_branches(w, o.prune_length);
-  const CurveJoiner joiner{w, o, shape, spacing};
+  const CurveJoiner joiner{w, o, shape, spacing, pixel};
   const int gaps = joiner.close_gaps(budget);
   const int joins = joiner.join_leaves(budget);
   drop_tiny_components(w);
-  const int bridges = joiner.bridge_components(pixel);
+  const int bridges = joiner.bridge_components();
   const int recovered = joiner.recover_loops(budget);
   pruned += prune_short_branches(w, o.prune_length);
   const int N_all = w.size();
@@ -975,6 +1011,7 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
   // Loops at the shape's count (a closed manifold's genus; otherwise unknown).
   ShapeConstraints constraints;
   constraints.inside_fraction = [&solid](const Vec3& a, const Vec3& b) { return solid.inside_fraction(a, b); };
+  constraints.inside = [&solid](const Vec3& p) { return solid.inside(p); };
   const geometry::TopologyReport topo = geometry::compute_topology_report(shape);
   if (topo.closed && topo.edge_manifold && topo.vertex_manifold) constraints.max_loops = topo.genus;
   result.graph = curves_from_cloud(result.cloud, result.cloud_radius, pixel_ref, o, &result.stats, constraints);

@@ -46,7 +46,9 @@
 ///   `bridge_length` x thickness are joined, two leaves facing each other (branch tangents
 ///   within 60 degrees of the line joining them) closer than `gap_length` x thickness are
 ///   joined by a cubic fitted to both branch ends (parts of the axis hidden in every view of every
-///   sequence, e.g. where helix turns overlap), and the polylines get Taubin lambda/mu smoothing
+///   sequence, e.g. where helix turns overlap), whose points are then centred in the shape's
+///   cross-section when the solid is known (the cubic only extrapolates the branches: on the
+///   coarse helix it strayed 1.3% of the diagonal from the axis), and the polylines get Taubin lambda/mu smoothing
 ///   (a Laplacian smoothing that does not shrink closed loops; plain Laplacian pulls a torus
 ///   axis inwards by ~0.5% of the diagonal).
 /// - The shape's solid is known (a surface is required anyway): an inside test from the
@@ -165,6 +167,9 @@ struct ShapeConstraints {
   /// joins, bridges, loops) must be at least `join_inside_fraction` inside, and leaves may be
   /// joined to the branch they point at; empty, only the cloud's own geometry decides.
   std::function<double(const Vec3&, const Vec3&)> inside_fraction;
+  /// Whether a point is inside the shape. Given, the curves that close occlusion gaps (seen in
+  /// no view) are centred in the shape's cross-section (see the deviations).
+  std::function<bool(const Vec3&)> inside;
   int max_loops = -1;  ///< loops of the shape (genus of a closed manifold); -1: unknown, no limit
 };
 
