@@ -199,6 +199,39 @@ TEST(AccurateSkeleton, CurvesAcrossHolesStayInsideTheShape) {
   EXPECT_EQ(compute_stats(curves_from_cloud(P, R, 0.01, o, nullptr, two_parts)).components, 2);
 }
 
+TEST(AccurateSkeleton, GapCurvesAreCentredInTheShape) {
+  // A straight tube (radius 0.3 about the x axis) whose cloud has a hole at |x| < 0.6 and
+  // branch ends that bend up by 0.15 towards it: the cubic across the hole follows the bend;
+  // with the solid known its points move to the tube's axis.
+  const int n = 120;
+  Eigen::MatrixX3d P(2 * n, 3);
+  for (int i = 0; i < n; ++i) {
+    const double x = 0.6 + 2.0 * i / (n - 1), bend = x < 1.0 ? 0.15 * std::pow(1.0 - (x - 0.6) / 0.4, 2) : 0.0;
+    P.row(i) << -x, bend, 0.0;
+    P.row(n + i) << x, bend, 0.0;
+  }
+  const Eigen::VectorXd R = Eigen::VectorXd::Constant(2 * n, 0.3);
+  AccurateSkeletonOptions o;
+  ShapeConstraints tube;
+  tube.inside = [](const Vec3& p) { return std::hypot(p.y(), p.z()) < 0.3 && std::abs(p.x()) < 3.0; };
+  tube.inside_fraction = [&tube](const Vec3& a, const Vec3& b) { return tube.inside(a) && tube.inside(b) ? 1.0 : 0.0; };
+  tube.max_loops = 0;
+  const auto off_axis_in_gap = [&](const ShapeConstraints& shape) {
+    AccurateSkeletonStats stats;
+    const SkeletonGraph g = curves_from_cloud(P, R, 0.01, o, &stats, shape);
+    EXPECT_EQ(stats.gaps_closed, 1);
+    EXPECT_EQ(compute_stats(g).components, 1);
+    double worst = 0.0;
+    for (int i = 0; i < g.n_nodes(); ++i)
+      if (std::abs(g.node(i).x()) < 0.3) worst = std::max(worst, std::hypot(g.node(i).y(), g.node(i).z()));
+    return worst;
+  };
+  ShapeConstraints no_centring = tube;
+  no_centring.inside = nullptr;
+  EXPECT_GT(off_axis_in_gap(no_centring), 0.1);
+  EXPECT_LT(off_axis_in_gap(tube), 0.03);
+}
+
 TEST(AccurateSkeleton, MaximalBallsGiveOneSpherePerNode) {
   SkeletonGraph g;
   g.nodes = Eigen::MatrixX3d::Zero(2, 3);
