@@ -73,6 +73,11 @@
 ///   noisy surface (0.5% of the diagonal along the normals) fold over itself everywhere and
 ///   marks almost every chord as occluded; a real occlusion is a second part far behind.
 ///   With `phi_merge_px` = 0 this is the thesis' count.
+/// - Silhouettes and Phi are not rasterized view by view: every camera of a rotation sequence
+///   sees image row y in the same plane, so the mesh is cut once per sequence by the row planes
+///   and each view is a 1D pass over the cross-section segments (skeleton/detail/
+///   accurate_slices.h; the same pixel-centre sampling, no per-view triangle setup and no
+///   per-pixel depth lists). The solid probe gets its crossings the same way.
 /// - Point clouds are not supported (§5.2.7: Phi needs a surface).
 
 #include <functional>
