@@ -615,7 +615,8 @@ struct CurveJoiner {
   // cross-section: per point, the distances to the boundary along 8 directions around the
   // curve's tangent (marching inside tests at `pixel` / 2 steps, up to 3 `radius`); each
   // opposite pair tells the offset along its direction, the four combined by least squares.
-  // Points whose section does not close within reach are left alone. Two rounds.
+  // Points whose section does not close within reach, or whose move would leave the shape,
+  // are left alone. Two rounds.
   void centre_in_section(const Vec3& a, std::vector<Vec3>& curve, const Vec3& b, double radius) const {
     if (!shape.inside || curve.empty()) return;
     const double step = 0.5 * pixel, reach = 3.0 * radius;
@@ -641,7 +642,7 @@ struct CurveJoiner {
           closed = plus > 0.0 && minus > 0.0;
           offset += 0.5 * (plus - minus) * dir;  // sum e e^T over the 4 directions = 2 I
         }
-        if (closed) curve[k] = p + 0.5 * offset;
+        if (closed && shape.inside(p + 0.5 * offset)) curve[k] = p + 0.5 * offset;
       }
   }
 
@@ -953,7 +954,7 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
     const detail::RowSlices slices(shape, cams.front());
     std::vector<RowSample> samples;
     std::vector<CloudPoint> seq_cloud;
-    int used = 0;
+    int used = 0, bundles = 0;
     for (int start = 0; start < n_views; start += o.stop_block) {
       Timer tv;
       const int end = std::min(n_views, start + o.stop_block);
@@ -971,8 +972,8 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
       used = end;
       t_views += tv.seconds();
       Timer tm;
-      int nb = 0;
-      std::vector<CloudPoint> now = back_project(samples, cams, so, pixel, &nb);
+      bundles = 0;  // of the samples so far: the last block's count is the sequence's
+      std::vector<CloudPoint> now = back_project(samples, cams, so, pixel, &bundles);
       const double fresh = new_fraction(seq_cloud, now, pixel);
       seq_cloud = std::move(now);
       t_match += tm.seconds();
@@ -980,11 +981,7 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
       const bool enough_span = used * o.step_deg >= 2.0 * o.min_span_deg;
       if (o.stop_rule && enough_span && start > 0 && fresh < o.stop_new_fraction) break;
     }
-    {
-      int nb = 0;
-      back_project(samples, cams, so, pixel, &nb);
-      result.stats.bundles += nb;
-    }
+    result.stats.bundles += bundles;
     result.stats.row_samples += static_cast<long long>(samples.size());
     result.stats.views += used;
     result.stats.views_per_sequence.push_back(used);
