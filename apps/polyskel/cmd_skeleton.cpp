@@ -66,7 +66,9 @@ nlohmann::json to_json(const SkeletonCommandOptions& o, const skeleton::Skeleton
                     {"tree_nodes", n.tree_nodes},
                     {"pruned_branches", n.pruned_branches},
                     {"collapsed_branches", n.collapsed_branches},
-                    {"loops_closed", n.loops_closed}};
+                    {"loops_closed", n.loops_closed},
+                    {"roughness_ratio", n.roughness_ratio},
+                    {"noisy_parts", n.noisy_parts}};
   return {{"input", o.input},
           {"output", o.output},
           {"method", o.method},
@@ -126,6 +128,18 @@ void register_skeleton(CLI::App& app, const GlobalOptions& /*global*/) {
   command->add_option("--silhouette-smoothing", o->naive.silhouette_smoothing,
                       "meshes: smooth each silhouette's boundary, sigma in voxels (0: off)")
       ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  command->add_option("--noise-ratio", o->naive.noise_ratio,
+                      "meshes: silhouette roughness ratio (fine / coarse scale) above which the input is noisy (0: never)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  command->add_option("--noise-smoothing", o->naive.noise_smoothing,
+                      "noisy meshes: silhouette smoothing, in units of the coarse roughness scale")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  command->add_option("--noise-prune", o->naive.noise_prune,
+                      "noisy meshes: pruning slack of the perceptual core, in units of the coarse roughness")
+      ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
   command->add_flag("!--no-solid", o->naive.carve_solid, "use the visual hull only (thesis), not the mesh's solid");
   command->add_flag("!--no-loops", o->naive.recover_loops, "skip loop recovery (§5.1.4): output a forest");

@@ -221,6 +221,20 @@ MaskImage smooth_mask(const MaskImage& mask, double sigma_px) {
   return out;
 }
 
+double boundary_roughness(const MaskImage& mask, double sigma_px) {
+  std::int64_t boundary = 0;
+  for (int y = 0; y < mask.height; ++y)
+    for (int x = 0; x < mask.width; ++x)
+      if (mask(x, y) && (x == 0 || y == 0 || x + 1 == mask.width || y + 1 == mask.height || !mask(x - 1, y) ||
+                         !mask(x + 1, y) || !mask(x, y - 1) || !mask(x, y + 1)))
+        ++boundary;
+  if (boundary == 0) return 0.0;
+  const MaskImage smooth = smooth_mask(mask, sigma_px);
+  std::int64_t moved = 0;
+  for (std::size_t i = 0; i < smooth.pixels.size(); ++i) moved += smooth.pixels[i] != mask.pixels[i];
+  return static_cast<double>(moved) / static_cast<double>(boundary);
+}
+
 std::vector<Contour> find_contours(const MaskImage& mask) {
   if (mask.empty()) return {};
   cv::Mat padded(mask.height + 2, mask.width + 2, CV_8U, cv::Scalar(0));

@@ -15,6 +15,7 @@
 #include "detail/voxel_topology.h"
 #include "polyskel/core/error.h"
 #include "polyskel/core/log.h"
+#include "polyskel/geometry/mesh_measures.h"
 #include "polyskel/geometry/topology_report.h"
 #include "polyskel/render/camera.h"
 #include "polyskel/render/point_splatting.h"
@@ -39,6 +40,12 @@ void NaiveSkeletonOptions::validate() const {
   if (!(zone_scale > 0.0 && zone_scale <= 10.0)) fail(fmt::format("zone_scale must be in (0, 10] (got {})", zone_scale));
   if (!(silhouette_smoothing >= 0.0 && silhouette_smoothing <= 10.0))
     fail(fmt::format("silhouette_smoothing must be in [0, 10] (got {})", silhouette_smoothing));
+  if (!(noise_ratio >= 0.0 && noise_ratio <= 1.0)) fail(fmt::format("noise_ratio must be in [0, 1] (got {})", noise_ratio));
+  if (!(noise_min_roughness >= 0.0 && noise_min_roughness <= 10.0))
+    fail(fmt::format("noise_min_roughness must be in [0, 10] (got {})", noise_min_roughness));
+  if (!(noise_smoothing >= 0.0 && noise_smoothing <= 10.0))
+    fail(fmt::format("noise_smoothing must be in [0, 10] (got {})", noise_smoothing));
+  if (!(noise_prune >= 0.0 && noise_prune <= 100.0)) fail(fmt::format("noise_prune must be in [0, 100] (got {})", noise_prune));
   if (!(hole_scale >= 0.0 && hole_scale <= 100.0)) fail(fmt::format("hole_scale must be in [0, 100] (got {})", hole_scale));
   if (!(min_component_fraction >= 0.0 && min_component_fraction <= 1.0))
     fail(fmt::format("min_component_fraction must be in [0, 1] (got {})", min_component_fraction));
@@ -217,6 +224,7 @@ class PartSkeletonizer {
     Timer t;
     std::vector<StereoPair> pairs(directions.size());
     tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t k) { pairs[k] = stereo_pair(directions[k]); });
+    const double prune_slack = denoise_silhouettes(pairs);
     stats_.silhouettes += 2 * static_cast<int>(pairs.size());
     add_time("silhouettes", t.seconds());
     report_progress(progress, "skeleton", 0.3);
@@ -250,6 +258,7 @@ class PartSkeletonizer {
     params.loops = o_.recover_loops;
     params.max_loops = genus_;
     params.hull_radii = o_.hull_radii;
+    params.prune_slack = prune_slack;
     SkeletonGraph g = detail::voxel_skeleton(grid, params, counts, topo_times);
     for (const auto& [name, s] : topo_times) add_time(name, s);
     stats_.tree_nodes += counts.tree_nodes;
@@ -275,7 +284,6 @@ class PartSkeletonizer {
 
   MaskImage silhouette(const OrthoCamera& camera) const {
     MaskImage mask;
-    double gap_px = 0.0;  // the scale below which a hole is sampling, not shape
     if (!points_) {
       mask = render::close_mask(render::render_silhouette(local_, camera, closed_oriented_), o_.mesh_closing_px);
       mask = smooth_mask(mask, o_.silhouette_smoothing * scales_.voxel_size / camera.pixel_size);
@@ -296,17 +304,54 @@ class PartSkeletonizer {
           }
       }
       mask = render::close_mask(mask, static_cast<int>(std::ceil(o_.point_silhouette.closing_radius_factor * spacing_ / px)));
-      gap_px = o_.hole_scale * spacing_ / px;
     }
-    // A hole narrower than a voxel cannot be a tunnel of the grid (the hull test tolerates half a
-    // voxel diagonal), and gaps between samples are not holes of the shape.
+    fill_sampling_holes(mask, camera);
+    return mask;
+  }
+
+  // A hole narrower than a voxel cannot be a tunnel of the grid (the hull test tolerates half a
+  // voxel diagonal), and gaps between samples are not holes of the shape.
+  void fill_sampling_holes(MaskImage& mask, const OrthoCamera& camera) const {
+    const double gap_px = points_ ? o_.hole_scale * spacing_ / camera.pixel_size : 0.0;
     const double scale_px = std::max(scales_.voxel_size / camera.pixel_size, gap_px);
     const Window w = foreground_window(mask);
-    if (w.width == 0) return mask;
+    if (w.width == 0) return;
     MaskImage window = crop(mask, w);
     if (fill_small_holes(window, static_cast<std::int64_t>(std::floor(M_PI * scale_px * scale_px))) > 0)
       paste(window, w, mask);
-    return mask;
+  }
+
+  // Median over the silhouettes of their boundary roughness at sigma_px (see the options).
+  static double median_roughness(const std::vector<StereoPair>& pairs, double sigma_px) {
+    std::vector<double> r(2 * pairs.size(), 0.0);
+    tbb::parallel_for(std::size_t{0}, r.size(), [&](std::size_t k) {
+      const MaskImage& s = pairs[k / 2].silhouette[k % 2];
+      const Window w = foreground_window(s);
+      if (w.width > 0) r[k] = boundary_roughness(crop(s, w), sigma_px);
+    });
+    std::nth_element(r.begin(), r.begin() + static_cast<std::ptrdiff_t>(r.size() / 2), r.end());
+    return r[r.size() / 2];
+  }
+
+  // Noisy surfaces (see NaiveSkeletonOptions::noise_ratio): the silhouettes are smoothed at the
+  // scale where their roughness stopped growing. Returns the pruning slack of the perceptual core
+  // (the noise's reach in model units), 0 when the part is not noisy.
+  double denoise_silhouettes(std::vector<StereoPair>& pairs) {
+    if (points_ || !(o_.noise_ratio > 0.0) || pairs.empty()) return 0.0;
+    const double edge_px = geometry::mean_edge_length(local_) / scales_.pixel_size;
+    const double sigma = std::max(1.0, std::min(scales_.voxel_size / scales_.pixel_size, 0.5 * edge_px));
+    const double fine = median_roughness(pairs, sigma), coarse = median_roughness(pairs, 2.0 * sigma);
+    const double ratio = coarse > 0.0 ? fine / coarse : 0.0;
+    stats_.roughness_ratio = std::max(stats_.roughness_ratio, ratio);
+    if (ratio <= o_.noise_ratio || fine < o_.noise_min_roughness) return 0.0;
+    ++stats_.noisy_parts;
+    tbb::parallel_for(std::size_t{0}, 2 * pairs.size(), [&](std::size_t k) {
+      StereoPair& p = pairs[k / 2];
+      MaskImage& s = p.silhouette[k % 2];
+      s = smooth_mask(s, o_.noise_smoothing * sigma);
+      fill_sampling_holes(s, p.camera[k % 2]);
+    });
+    return o_.noise_prune * coarse * scales_.pixel_size;
   }
 
   // §5.1.1: the second camera looks along the least principal component of the first

@@ -331,14 +331,14 @@ void propagate_radii(WorkGraph& w) {
   }
 }
 
-bool zones_meet(const WorkGraph& w, int a, int b, double scale) {
+bool zones_meet(const WorkGraph& w, int a, int b, double scale, double slack = 0.0) {
   const double d = (w.pos[static_cast<std::size_t>(a)] - w.pos[static_cast<std::size_t>(b)]).norm();
-  return d < scale * (w.radius[static_cast<std::size_t>(a)] + w.radius[static_cast<std::size_t>(b)]) + w.tolerance;
+  return d < scale * (w.radius[static_cast<std::size_t>(a)] + w.radius[static_cast<std::size_t>(b)]) + w.tolerance + slack;
 }
 
 // --- Perceptual core extraction (§5.1.4) --------------------------------------------------------
 
-int perceptual_core(WorkGraph& w, double scale) {
+int perceptual_core(WorkGraph& w, double scale, double slack) {
   // Terminal branches are tested one at a time, shortest first, and the branches that meet at a
   // joint are queued again whenever that joint loses a branch (they may now run through it to a
   // farther joint). Pruning every failing branch of a whole pass at once whittled real parts away
@@ -368,7 +368,7 @@ int perceptual_core(WorkGraph& w, double scale) {
       continue;
     }
     // The end point stands out: significant (queued again if its joint loses a branch).
-    if (!zones_meet(w, leaf, joint, scale)) continue;
+    if (!zones_meet(w, leaf, joint, scale, slack)) continue;
     w.kill(leaf, joint);
     for (std::size_t k = 0; k + 1 < path.size(); ++k) w.kill(path[k], joint);
     ++pruned;
@@ -817,7 +817,7 @@ SkeletonGraph voxel_skeleton(const VoxelGrid& grid, const TopologyParams& params
   for (int v = 0; v < w.size(); ++v) counts.tree_nodes += w.alive[static_cast<std::size_t>(v)];
   times.emplace_back("spanning_tree", timer.seconds());
   timer.reset();
-  counts.pruned_branches += perceptual_core(w, zone_scale);
+  counts.pruned_branches += perceptual_core(w, zone_scale, params.prune_slack);
   counts.collapsed_branches += collapse_branches(w, zone_scale);
   if (params.loops) counts.loops_closed += recover_loops(w, grid, forest, zone_scale,
                                                          params.max_loops >= 0 ? params.max_loops : hull_first_betti(grid, params.betti_closing));

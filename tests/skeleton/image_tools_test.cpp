@@ -69,6 +69,26 @@ TEST(MedialAxis, boundary_noise_does_not_create_long_branches) {
       }
 }
 
+TEST(BoundaryRoughness, grows_as_sigma_squared_on_a_disc_and_saturates_on_spikes) {
+  // A smooth boundary moves by its curvature times sigma^2 / 2 (ratio of the roughness at
+  // sigma and 2 sigma about 1/4); spikes narrower than sigma go at both scales (ratio near 1).
+  MaskImage disc(161, 161, 0), spiky(161, 161, 0);
+  for (int y = 0; y < 161; ++y)
+    for (int x = 0; x < 161; ++x) {
+      const double r = std::hypot(x - 80, y - 80), angle = std::atan2(y - 80, x - 80);
+      disc(x, y) = r <= 60.0 ? 1 : 0;
+      // One-pixel-wide spikes, 3 pixels high, every 4 pixels of the boundary.
+      const bool spike = std::fmod(angle * 60.0 + 10.0 * M_PI, 4.0) < 1.0 && r <= 63.0;
+      spiky(x, y) = r <= 60.0 || spike ? 1 : 0;
+    }
+  const double smooth_ratio = boundary_roughness(disc, 2.0) / boundary_roughness(disc, 4.0);
+  const double spiky_ratio = boundary_roughness(spiky, 2.0) / boundary_roughness(spiky, 4.0);
+  EXPECT_LT(boundary_roughness(disc, 2.0), 0.1);
+  EXPECT_LT(smooth_ratio, 0.36);
+  EXPECT_GT(spiky_ratio, 0.6);
+  EXPECT_EQ(boundary_roughness(MaskImage(8, 8, 0), 2.0), 0.0);
+}
+
 TEST(Contours, annulus_has_an_outer_contour_and_a_hole) {
   MaskImage m(64, 64, 0);
   for (int y = 0; y < 64; ++y)

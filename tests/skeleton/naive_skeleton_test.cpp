@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "polyskel/core/error.h"
 #include "polyskel/core/parallel.h"
@@ -113,6 +114,37 @@ TEST(NaiveSkeleton, three_armed_star_has_three_leaves_one_joint) {
     near_axis += std::min(bar, stem) < 0.5 ? 1 : 0;
   }
   EXPECT_GT(near_axis, 0.8 * result.graph.n_nodes());
+}
+
+// Gaussian vertex noise of sigma_rel times the bounding-box diagonal (Table 5.1's experiment).
+// Box-Muller on the raw generator, so the shape is the same with every standard library.
+TriMesh with_vertex_noise(TriMesh mesh, double sigma_rel, std::uint64_t seed) {
+  const double diagonal = (mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff()).norm();
+  std::mt19937_64 rng(seed);
+  const auto uniform = [&] { return (static_cast<double>(rng() >> 11) + 0.5) / 9007199254740992.0; };
+  for (Eigen::Index i = 0; i < mesh.V.size(); ++i)
+    mesh.V.data()[i] += sigma_rel * diagonal * std::sqrt(-2.0 * std::log(uniform())) * std::cos(2.0 * M_PI * uniform());
+  return mesh;
+}
+
+TEST(NaiveSkeleton, noisy_capsule_is_detected_and_stays_one_branch) {
+  const TriMesh clean = test::capsule(0.3, 1.2, 96);
+  const auto c = compute_naive_skeleton(clean, test_options());
+  EXPECT_EQ(c.stats.noisy_parts, 0);
+  EXPECT_LT(c.stats.roughness_ratio, test_options().noise_ratio);
+  const TriMesh noisy = with_vertex_noise(clean, 0.005, 7);
+  const auto n = compute_naive_skeleton(noisy, test_options());
+  EXPECT_EQ(n.stats.noisy_parts, 1);
+  const auto s = compute_stats(n.graph);
+  EXPECT_EQ(s.components, 1);
+  EXPECT_EQ(s.loops, 0);
+  EXPECT_EQ(s.leaves, 2);  // without the noise handling: spurs to the surface
+  // Inside the noisy surface: radius 0.3 plus three noise deviations (diagonal about 3.1).
+  for (int i = 0; i < n.graph.n_nodes(); ++i)
+    EXPECT_LT(distance_to_segment(n.graph.node(i), Vec3(-1.2, 0, 0), Vec3(1.2, 0, 0)), 0.3 + 3 * 0.005 * 3.12);
+  NaiveSkeletonOptions off = test_options();
+  off.noise_ratio = 0.0;
+  EXPECT_GT(compute_stats(compute_naive_skeleton(noisy, off).graph).leaves, 2);
 }
 
 TEST(NaiveSkeleton, interlocked_rings_give_two_loops_in_two_components) {

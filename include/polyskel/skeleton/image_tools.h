@@ -66,6 +66,13 @@ int fill_small_holes(render::MaskImage& mask, std::int64_t max_area);
 /// straight or gently curved boundaries stay in place. sigma_px <= 0 returns the mask.
 render::MaskImage smooth_mask(const render::MaskImage& mask, double sigma_px);
 
+/// Roughness of the mask's boundary at scale `sigma_px`: the pixels smooth_mask(mask, sigma_px)
+/// changes, per boundary pixel (foreground pixels with a 4-neighbour in the background), i.e. the
+/// mean distance in pixels the boundary moves when smoothed. A digitised smooth contour moves
+/// only at corners and staircase steps; a boundary with spikes narrower than sigma moves by about
+/// their mean height. 0 for an empty mask.
+double boundary_roughness(const render::MaskImage& mask, double sigma_px);
+
 /// A closed boundary curve of the mask (pixel centres, in order).
 struct Contour {
   std::vector<Eigen::Vector2d> points;  ///< (x + 0.5, y + 0.5) of boundary pixels

@@ -89,6 +89,26 @@ struct NaiveSkeletonOptions {
   /// noisy surface (Table 5.1) it gives every silhouette a fringe of spikes whose medial spurs
   /// vote consistently near the hull surface.
   double silhouette_smoothing = 0.0;
+  /// Meshes: noisy surfaces (Table 5.1, Fig. 5.10) are told by how the roughness of their
+  /// silhouettes grows with scale. boundary_roughness(sigma) is the mean distance the boundary
+  /// moves under a Gaussian smoothing of sigma pixels; take sigma = max(1 px, half the mean edge
+  /// length) and the medians over the views of the roughness at sigma and at 2 sigma. A smooth
+  /// (or finely tessellated) boundary moves by its curvature times sigma^2 / 2: the ratio
+  /// fine / coarse is about 1/4 (measured 0.15-0.29 on the shared meshes and the 10x decimated
+  /// horse). Spikes narrower than sigma (vertex noise, at the scale of the edges) are removed at
+  /// both scales alike: the ratio tends to 1 (0.45-0.63 with Gaussian noise of 0.25%-1% of the
+  /// diagonal on the horse, camel, dog, elk). When the ratio exceeds noise_ratio (and the fine
+  /// roughness noise_min_roughness pixels, so that staircase aliasing alone never counts), the
+  /// part's silhouettes are smoothed with noise_smoothing * 2 sigma before their medial axes, and
+  /// the perceptual core extraction also prunes a terminal branch whose end point stands out of
+  /// its joint's zone by less than noise_prune times the coarse roughness (the noise's reach:
+  /// such a tip lies within the noise of the contour). Otherwise nothing changes (the shared
+  /// meshes give byte-identical skeletons). 0 disables. Not in the thesis, whose noise tests
+  /// (Fig. 5.10) show no spurs; ours gave 36 leaves on the noisy horse (clean: 7) without it.
+  double noise_ratio = 0.36;
+  double noise_min_roughness = 0.02;  ///< pixels; see noise_ratio
+  double noise_smoothing = 0.75;      ///< smoothing sigma in units of 2 sigma; see noise_ratio
+  double noise_prune = 6.0;           ///< pruning slack in units of the coarse roughness; see noise_ratio
   /// Point clouds: holes of a silhouette narrower than hole_scale sample spacings (diameter
   /// 2 * hole_scale) are gaps between samples and are filled. Holes narrower than a voxel are
   /// filled on every silhouette. Not in the thesis (its closing alone; §5.1.5 notes that the
@@ -129,6 +149,8 @@ struct NaiveSkeletonStats {
   int pruned_branches = 0;   ///< perceptual core extraction
   int collapsed_branches = 0;///< branch collapsing
   int loops_closed = 0;      ///< loop recovery
+  double roughness_ratio = 0.0; ///< meshes: largest fine / coarse silhouette roughness of a part (see noise_ratio)
+  int noisy_parts = 0;       ///< parts whose silhouettes were smoothed as noisy
 };
 
 struct NaiveSkeletonResult {
