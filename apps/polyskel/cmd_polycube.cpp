@@ -213,6 +213,9 @@ int run_polycube(PolycubeArguments& a) {
       f.fidelity_max_deg, result.hill_climbing.iterations, result.hill_climbing.n_frozen_charts,
       total.seconds(), (dir / "report.json").string());
   print_report(a.as_json, report, text);
+  if (f.n_zero_length_edges > 0)
+    logger().warn("{} PolyCube edges of zero length (both corners on one plane): no PolyCube embeds this labelling",
+                  f.n_zero_length_edges);
   if (!result.converged) {
     logger().warn("{}", result.status);
     return 3;
@@ -234,6 +237,7 @@ nlohmann::json labeling_summary_json(const polycut::LabelingSummary& s) {
           {"opposite_vertex_adjacencies", s.n_opposite_vertex_adjacencies},
           {"charts_with_fewer_than_4_neighbours", s.n_charts_with_few_neighbours},
           {"corners_with_valence_not_3", s.n_corners_bad_valence},
+          {"zero_length_edges", s.n_zero_length_edges},
           {"fidelity_mean_deg", s.fidelity_mean_deg},
           {"fidelity_max_deg", s.fidelity_max_deg}};
 }

@@ -194,4 +194,29 @@ ChartAnalysis analyze_charts(const TriMesh& mesh, const geometry::MeshAdjacency&
   return analysis;
 }
 
+std::vector<int> zero_length_boundaries(const ChartAnalysis& analysis) {
+  std::vector<int> result;
+  for (int b = 0; b < static_cast<int>(analysis.boundaries.size()); ++b) {
+    const ChartBoundary& boundary = analysis.boundaries[static_cast<size_t>(b)];
+    if (boundary.loop || boundary.axis < 0) continue;
+    const auto first = analysis.vertex_charts.row(boundary.vertices.front());
+    const auto last = analysis.vertex_charts.row(boundary.vertices.back());
+    // Both rows are ascending: walk them together for a shared chart of the edge's axis.
+    for (size_t i = 0, j = 0; i < first.size() && j < last.size();) {
+      if (first[i] < last[j]) {
+        ++i;
+      } else if (last[j] < first[i]) {
+        ++j;
+      } else {
+        if (label_axis(analysis.chart_label[static_cast<size_t>(first[i])]) == boundary.axis) {
+          result.push_back(b);
+          break;
+        }
+        ++i, ++j;
+      }
+    }
+  }
+  return result;
+}
+
 }  // namespace polyskel::polycut

@@ -29,6 +29,7 @@ LabelingSummary summarize_labeling(const TriMesh& mesh, const Labeling& labels,
   s.n_opposite_vertex_adjacencies = analysis.n_opposite_vertex_adjacencies;
   s.n_charts_with_few_neighbours = analysis.n_charts_with_few_neighbours;
   s.n_corners_bad_valence = analysis.n_corners_bad_valence;
+  s.n_zero_length_edges = static_cast<int>(zero_length_boundaries(analysis).size());
   s.valid = analysis.valid();
   const Eigen::MatrixX3d N = geometry::face_normals(mesh);
   const Eigen::VectorXd A = geometry::face_areas(mesh);

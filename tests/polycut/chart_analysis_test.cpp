@@ -93,3 +93,27 @@ TEST(ChartAnalysis, opposite_island_and_diagonal_contacts_are_invalid) {
   EXPECT_EQ(diagonal.n_corners_bad_valence, 1);
   EXPECT_FALSE(diagonal.valid);
 }
+
+TEST(ChartAnalysis, tongue_hanging_from_one_chart_has_a_zero_length_edge) {
+  const int n = 8;
+  const auto cube = test::cube_with_cells(n);
+  // +X side (axis 0): u = Y, w = Z. A +Y tongue hangs from the +X/+Z edge (Z index n-1). Its
+  // boundary with +X runs from the +Z chart back to it (an edge along Z of length zero), and
+  // its boundary with +Z from +X back to +X (along X, zero as well).
+  std::set<std::pair<int, int>> tongue;
+  for (int i = 3; i <= 4; ++i)
+    for (int j = 4; j < n; ++j) tongue.insert({i, j});
+  const Labeling labels = relabel_cells(cube, 0, tongue, 2);
+  const ChartAnalysis analysis = analyze_charts(cube.mesh, geometry::build_adjacency(cube.mesh), labels);
+  std::set<std::pair<int, std::set<int>>> degenerate;  // (axis, labels of the two charts)
+  for (int b : zero_length_boundaries(analysis)) {
+    const ChartBoundary& edge = analysis.boundaries[static_cast<size_t>(b)];
+    degenerate.insert({edge.axis, {analysis.chart_label[static_cast<size_t>(edge.chart_a)],
+                                   analysis.chart_label[static_cast<size_t>(edge.chart_b)]}});
+  }
+  const std::set<std::pair<int, std::set<int>>> expected{{2, {0, 2}}, {0, {2, 4}}};
+  EXPECT_EQ(degenerate, expected);
+  EXPECT_EQ(summarize_labeling(cube.mesh, labels).n_zero_length_edges, 2);
+  // The cube labelled by its normals has none.
+  EXPECT_EQ(summarize_labeling(cube.mesh, compute_closest_axis_labeling(cube.mesh)).n_zero_length_edges, 0);
+}

@@ -58,6 +58,13 @@ struct ChartAnalysis {
   geometry::CompressedRows vertex_charts;
 };
 
+/// Boundaries that must map to a PolyCube edge of zero length: an open boundary (between two
+/// corners) whose two end corners both touch one chart labelled along the boundary's axis, so
+/// both ends lie on that chart's plane. Not one of the local criteria of §2.3 (nor of the
+/// independent checker), but no PolyCube realises such a labelling: the faces on either side
+/// of the edge cannot be embedded (fertility_FE_20k, session 5). Returns their indices.
+std::vector<int> zero_length_boundaries(const ChartAnalysis& analysis);
+
 /// Analyses `labels` on `mesh`. @pre mesh is edge-manifold; labels in [0, 6).
 ChartAnalysis analyze_charts(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency,
                              const Labeling& labels);

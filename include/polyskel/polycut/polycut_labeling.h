@@ -47,6 +47,9 @@ struct LabelingSummary {
   int n_opposite_vertex_adjacencies = 0;
   int n_charts_with_few_neighbours = 0;
   int n_corners_bad_valence = 0;
+  /// Boundaries whose PolyCube edge has zero length (zero_length_boundaries): valid by §2.3 and
+  /// the checker, yet not embeddable; reported, not yet avoided by the search.
+  int n_zero_length_edges = 0;
   bool valid = false;
   double fidelity_mean_deg = 0.0;        ///< area-weighted mean angle normal/label
   double fidelity_max_deg = 0.0;
