@@ -197,18 +197,16 @@ std::shared_ptr<const PairIncidence> build_pair_incidence(const LabelingEnergy::
                                                           const std::vector<double>& weights, int n_nodes) {
   POLYSKEL_CHECK(weights.size() == pairs.size(), "one weight per pair expected");
   auto result = std::make_shared<PairIncidence>();
-  auto& [offsets, index, neighbour, weight] = *result;
+  auto& [offsets, neighbour, weight] = *result;
   offsets.assign(static_cast<size_t>(n_nodes) + 1, 0);
   for (const auto& pq : pairs) ++offsets[static_cast<size_t>(pq[0]) + 1], ++offsets[static_cast<size_t>(pq[1]) + 1];
   for (int i = 0; i < n_nodes; ++i) offsets[static_cast<size_t>(i) + 1] += offsets[static_cast<size_t>(i)];
-  index.resize(static_cast<size_t>(offsets.back()));
-  neighbour.resize(index.size());
-  weight.resize(index.size());
+  neighbour.resize(static_cast<size_t>(offsets.back()));
+  weight.resize(neighbour.size());
   std::vector<int> cursor(offsets.begin(), offsets.end() - 1);
   for (size_t i = 0; i < pairs.size(); ++i)
     for (int side = 0; side < 2; ++side) {
       const auto slot = static_cast<size_t>(cursor[static_cast<size_t>(pairs[i][side])]++);
-      index[slot] = static_cast<int>(i);
       neighbour[slot] = pairs[i][1 - side];
       weight[slot] = weights[i];
     }

@@ -23,13 +23,12 @@
 
 namespace polyskel::polycut {
 
-/// Pairs per node in CSR form: node p's pairs are pair_index[offsets[p] .. offsets[p+1]),
-/// neighbour[k] is the other node of pair_index[k] and weight[k] its Potts weight (both kept
-/// beside it so the hot loops of a move never chase the pair arrays: on a 92K-face mesh the
-/// weight lookup alone was a fifth of the expansion's own time, cache misses).
+/// Pairs per node in CSR form: node p's pairs are the slots k in [offsets[p], offsets[p+1]),
+/// neighbour[k] the pair's other node and weight[k] its Potts weight (copied out of the pair
+/// arrays so the hot loops of a move never chase them: on a 92K-face mesh the weight lookup
+/// through the pair index alone was a fifth of the expansion's own time, cache misses).
 struct PairIncidence {
   std::vector<int> offsets;     ///< #nodes + 1
-  std::vector<int> pair_index;  ///< indices into LabelingEnergy::pairs
   std::vector<int> neighbour;   ///< the pair's other node
   std::vector<double> weight;   ///< the pair's Potts weight
 };
