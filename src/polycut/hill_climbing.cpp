@@ -16,13 +16,6 @@
 
 namespace polyskel::polycut {
 
-int count_turning_points(const TriMesh& mesh, const ChartAnalysis& analysis,
-                         const TurningPointOptions& options) {
-  int total = 0;
-  for (const auto& m : analyze_monotonicity(mesh, analysis, options)) total += m.n_turning_points;
-  return total;
-}
-
 namespace {
 
 /// Branch b biases the labels of axis kBranchAxis[b] by kBranchSign[b] * delta:

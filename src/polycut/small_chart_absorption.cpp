@@ -8,6 +8,7 @@
 
 #include "polyskel/core/error.h"
 #include "polyskel/core/log.h"
+#include "polyskel/geometry/mesh_measures.h"
 #include "polyskel/polycut/chart_analysis.h"
 #include "polyskel/polycut/turning_points.h"
 
@@ -21,12 +22,6 @@ void SmallChartAbsorptionOptions::validate() const {
 }
 
 namespace {
-
-int total_turning_points(const TriMesh& mesh, const ChartAnalysis& analysis) {
-  int n = 0;
-  for (const BoundaryMonotonicity& m : analyze_monotonicity(mesh, analysis)) n += m.n_turning_points;
-  return n;
-}
 
 /// Labels of the charts next to the group `charts` (ascending), longest shared boundary first
 /// (ties: smaller label).
@@ -53,15 +48,10 @@ std::vector<int> neighbour_labels_by_shared_length(const TriMesh& mesh, const Ch
 }
 
 /// Area of each chart / the surface's.
-std::vector<double> chart_area_fractions(const TriMesh& mesh, const ChartAnalysis& analysis) {
+std::vector<double> chart_area_fractions(const ChartAnalysis& analysis, const Eigen::VectorXd& face_areas) {
   std::vector<double> area(static_cast<size_t>(analysis.n_charts()), 0.0);
-  double total = 0.0;
-  for (int f = 0; f < mesh.n_faces(); ++f) {
-    const Vec3 a = mesh.V.row(mesh.F(f, 0)).transpose();
-    const double x = 0.5 * (mesh.V.row(mesh.F(f, 1)).transpose() - a).cross(mesh.V.row(mesh.F(f, 2)).transpose() - a).norm();
-    area[static_cast<size_t>(analysis.chart_of_face(f))] += x;
-    total += x;
-  }
+  for (Eigen::Index f = 0; f < face_areas.size(); ++f) area[static_cast<size_t>(analysis.chart_of_face(f))] += face_areas(f);
+  const double total = face_areas.sum();
   for (double& x : area) x = total > 0.0 ? x / total : 0.0;
   return area;
 }
@@ -94,11 +84,13 @@ SmallChartAbsorptionStats absorb_small_charts(const TriMesh& mesh, Labeling& lab
   if (!options.enabled || options.max_faces == 0) return stats;
   const geometry::MeshAdjacency adjacency = geometry::build_adjacency(mesh);
   ChartAnalysis analysis = analyze_charts(mesh, adjacency, labels);
-  std::vector<double> area_fraction = chart_area_fractions(mesh, analysis);
+  const Eigen::VectorXd face_areas = geometry::face_areas(mesh);
+  const Eigen::MatrixX3d face_normals = geometry::face_normals(mesh);
+  std::vector<double> area_fraction = chart_area_fractions(analysis, face_areas);
   for (int c = 0; c < analysis.n_charts(); ++c)
     stats.n_candidates += is_small(analysis, area_fraction, c, options.max_faces, options.max_area_fraction) ? 1 : 0;
   if (stats.n_candidates == 0 || !analysis.valid()) return stats;  // an invalid labelling is not ours to change
-  int turning_points = total_turning_points(mesh, analysis);
+  int turning_points = count_turning_points(mesh, analysis);
   // Each accepted absorption removes a chart, so this ends; candidates are re-read after each.
   std::vector<std::vector<int>> rejected;  // faces of charts already tried without success
   for (bool changed = true; changed;) {
@@ -117,10 +109,8 @@ SmallChartAbsorptionStats absorb_small_charts(const TriMesh& mesh, Labeling& lab
       for (const std::vector<int>& group : absorption_groups(analysis, area_fraction, chart, options)) {
         Vec3 normal = Vec3::Zero();  // area-weighted
         for (int c : group)
-          for (int f : analysis.chart_faces[static_cast<size_t>(c)]) {
-            const Vec3 a = mesh.V.row(mesh.F(f, 0)).transpose();
-            normal += (mesh.V.row(mesh.F(f, 1)).transpose() - a).cross(mesh.V.row(mesh.F(f, 2)).transpose() - a);
-          }
+          for (int f : analysis.chart_faces[static_cast<size_t>(c)])
+            normal += face_areas(f) * face_normals.row(f).transpose();
         for (int label : neighbour_labels_by_shared_length(mesh, analysis, group)) {
           if (normal.dot(label_direction(label)) < 0.0) continue;  // the group would face away from its label
           Labeling trial = labels;
@@ -128,13 +118,13 @@ SmallChartAbsorptionStats absorb_small_charts(const TriMesh& mesh, Labeling& lab
             for (int f : analysis.chart_faces[static_cast<size_t>(c)]) trial(f) = label;
           ChartAnalysis trial_analysis = analyze_charts(mesh, adjacency, trial);
           if (!trial_analysis.valid()) continue;
-          const int trial_turning_points = total_turning_points(mesh, trial_analysis);
+          const int trial_turning_points = count_turning_points(mesh, trial_analysis);
           if (trial_turning_points > turning_points) continue;
           logger().debug("small charts: chart of {} triangles (label {}) and {} neighbours take label {}", faces.size(),
                          label_name(analysis.chart_label[static_cast<size_t>(chart)]), group.size() - 1, label_name(label));
           labels = std::move(trial);
           analysis = std::move(trial_analysis);
-          area_fraction = chart_area_fractions(mesh, analysis);
+          area_fraction = chart_area_fractions(analysis, face_areas);
           turning_points = trial_turning_points;
           stats.n_absorbed += static_cast<int>(group.size());
           changed = true;

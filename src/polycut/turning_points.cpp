@@ -169,4 +169,10 @@ std::vector<BoundaryMonotonicity> analyze_monotonicity(const TriMesh& mesh,
   return result;
 }
 
+int count_turning_points(const TriMesh& mesh, const ChartAnalysis& analysis, const TurningPointOptions& options) {
+  int total = 0;
+  for (const auto& m : analyze_monotonicity(mesh, analysis, options)) total += m.n_turning_points;
+  return total;
+}
+
 }  // namespace polyskel::polycut

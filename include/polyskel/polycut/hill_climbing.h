@@ -87,8 +87,4 @@ HillClimbingResult hill_climb_labeling(const TriMesh& mesh, const geometry::Mesh
                                        const HillClimbingOptions& options = {},
                                        const ProgressCallback& progress = {});
 
-/// Total turning points of a labelling (sum over boundaries).
-int count_turning_points(const TriMesh& mesh, const ChartAnalysis& analysis,
-                         const TurningPointOptions& options = {});
-
 }  // namespace polyskel::polycut

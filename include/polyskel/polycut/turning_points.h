@@ -47,4 +47,7 @@ std::vector<BoundaryMonotonicity> analyze_monotonicity(const TriMesh& mesh,
                                                        const ChartAnalysis& analysis,
                                                        const TurningPointOptions& options = {});
 
+/// Total turning points of a labelling (n_turning_points summed over its boundaries).
+int count_turning_points(const TriMesh& mesh, const ChartAnalysis& analysis, const TurningPointOptions& options = {});
+
 }  // namespace polyskel::polycut

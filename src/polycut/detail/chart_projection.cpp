@@ -6,26 +6,25 @@
 
 #include "polycut/detail/triangle_bvh.h"
 #include "polyskel/geometry/mesh_adjacency.h"
+#include "polyskel/geometry/mesh_measures.h"
 
 namespace polyskel::polycut::detail {
 
 ChartProjection::ChartProjection(const TriMesh& surface, const Labeling& labeling, const Eigen::VectorXi& chart_of_face) {
   const int n_charts = chart_of_face.size() > 0 ? chart_of_face.maxCoeff() + 1 : 0;
   chart_label_.assign(static_cast<size_t>(n_charts), -1);
-  std::vector<std::vector<int>> faces(static_cast<size_t>(n_charts));
+  chart_faces_.assign(static_cast<size_t>(n_charts), {});
   for (int f = 0; f < surface.n_faces(); ++f) {
-    faces[static_cast<size_t>(chart_of_face(f))].push_back(f);
+    chart_faces_[static_cast<size_t>(chart_of_face(f))].push_back(f);
     chart_label_[static_cast<size_t>(chart_of_face(f))] = labeling(f);
   }
+  surface_normals_ = geometry::face_normals(surface);
   chart_bvh_.resize(static_cast<size_t>(n_charts));
-  chart_normals_.resize(static_cast<size_t>(n_charts));
   std::vector<int> local(static_cast<size_t>(surface.n_vertices()), -1);
   for (int c = 0; c < n_charts; ++c) {
-    const std::vector<int>& chart_faces = faces[static_cast<size_t>(c)];
+    const std::vector<int>& chart_faces = chart_faces_[static_cast<size_t>(c)];
     std::vector<int> used;
     Eigen::MatrixX3i F(static_cast<Eigen::Index>(chart_faces.size()), 3);
-    Eigen::MatrixX3d& normals = chart_normals_[static_cast<size_t>(c)];
-    normals.resize(F.rows(), 3);
     for (size_t k = 0; k < chart_faces.size(); ++k) {
       const int f = chart_faces[k];
       for (int j = 0; j < 3; ++j) {
@@ -36,9 +35,6 @@ ChartProjection::ChartProjection(const TriMesh& surface, const Labeling& labelin
         }
         F(static_cast<Eigen::Index>(k), j) = l;
       }
-      const Vec3 a = surface.V.row(surface.F(f, 0)).transpose(), b = surface.V.row(surface.F(f, 1)).transpose(),
-                 d = surface.V.row(surface.F(f, 2)).transpose();
-      normals.row(static_cast<Eigen::Index>(k)) = (b - a).cross(d - a).normalized().transpose();
     }
     Eigen::MatrixX3d V(static_cast<Eigen::Index>(used.size()), 3);
     for (size_t k = 0; k < used.size(); ++k) {
@@ -48,12 +44,6 @@ ChartProjection::ChartProjection(const TriMesh& surface, const Labeling& labelin
     chart_bvh_[static_cast<size_t>(c)] = std::make_unique<TriangleBvh>(V, F);
   }
   surface_bvh_ = std::make_unique<TriangleBvh>(surface.V, surface.F);
-  surface_normals_.resize(surface.n_faces(), 3);
-  for (int f = 0; f < surface.n_faces(); ++f) {
-    const Vec3 a = surface.V.row(surface.F(f, 0)).transpose(), b = surface.V.row(surface.F(f, 1)).transpose(),
-               d = surface.V.row(surface.F(f, 2)).transpose();
-    surface_normals_.row(f) = (b - a).cross(d - a).normalized().transpose();
-  }
   const geometry::MeshAdjacency adjacency = geometry::build_adjacency(surface);
   for (int e = 0; e < adjacency.n_edges(); ++e) {
     if (!adjacency.is_manifold_edge(e)) continue;
@@ -72,7 +62,8 @@ ChartProjection::Foot ChartProjection::on_chart(const Vec3& p, int chart) const 
   foot.point = closest.point;
   foot.distance = closest.distance;
   foot.chart = chart;
-  if (closest.face >= 0) foot.direction = chart_normals_[static_cast<size_t>(chart)].row(closest.face).transpose();
+  if (closest.face >= 0)
+    foot.direction = surface_normals_.row(chart_faces_[static_cast<size_t>(chart)][static_cast<size_t>(closest.face)]).transpose();
   return foot;
 }
 

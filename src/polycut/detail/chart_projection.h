@@ -54,7 +54,7 @@ class ChartProjection {
 
   std::vector<int> chart_label_;
   std::vector<std::unique_ptr<TriangleBvh>> chart_bvh_;
-  std::vector<Eigen::MatrixX3d> chart_normals_;  // per chart, per local triangle
+  std::vector<std::vector<int>> chart_faces_;  // per chart: surface face of each local triangle
   std::unique_ptr<TriangleBvh> surface_bvh_;
   Eigen::MatrixX3d surface_normals_;
   std::map<std::pair<int, int>, std::vector<Segment>> curves_;  // (smaller chart, larger chart)
