@@ -1,16 +1,56 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 // polyskel check MESH LABELING [--json]: the validity and monotonicity of a PolyCube labelling.
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "command.h"
+#include "polyskel/geometry/mesh_adjacency.h"
 #include "polyskel/geometry/mesh_measures.h"
 #include "polyskel/io/labels_io.h"
+#include "polyskel/polycut/chart_analysis.h"
 #include "polyskel/polycut/polycut_labeling.h"
 
 namespace polyskel::cli {
 
 nlohmann::json labeling_summary_json(const polycut::LabelingSummary& s);
+
+namespace {
+
+/// Where each zero-length PolyCube edge is: its two charts, the chart both its ends touch,
+/// its end vertices and its length, so a user can find it in a viewer.
+nlohmann::json zero_length_edge_details(const TriMesh& mesh, const polycut::Labeling& labels) {
+  const auto adjacency = geometry::build_adjacency(mesh);
+  const auto analysis = polycut::analyze_charts(mesh, adjacency, labels);
+  auto chart_json = [&](int c) {
+    return nlohmann::json{{"chart", c},
+                          {"label", analysis.chart_label[static_cast<size_t>(c)]},
+                          {"triangles", analysis.chart_faces[static_cast<size_t>(c)].size()}};
+  };
+  nlohmann::json details = nlohmann::json::array();
+  for (int b : polycut::zero_length_boundaries(analysis)) {
+    const auto& boundary = analysis.boundaries[static_cast<size_t>(b)];
+    double length = 0.0;
+    for (size_t i = 0; i + 1 < boundary.vertices.size(); ++i)
+      length += (mesh.vertex(boundary.vertices[i + 1]) - mesh.vertex(boundary.vertices[i])).norm();
+    nlohmann::json plane_charts = nlohmann::json::array();
+    const auto first = analysis.vertex_charts.row(boundary.vertices.front());
+    const auto last = analysis.vertex_charts.row(boundary.vertices.back());
+    for (int c : first)
+      if (polycut::label_axis(analysis.chart_label[static_cast<size_t>(c)]) == boundary.axis &&
+          std::find(last.begin(), last.end(), c) != last.end())
+        plane_charts.push_back(chart_json(c));
+    details.push_back({{"charts", {chart_json(boundary.chart_a), chart_json(boundary.chart_b)}},
+                       {"plane_charts", plane_charts},
+                       {"end_vertices", {boundary.vertices.front(), boundary.vertices.back()}},
+                       {"edges", boundary.edges.size()},
+                       {"length", length}});
+  }
+  return details;
+}
+
+}  // namespace
 
 void register_check(CLI::App& app, const GlobalOptions& /*global*/) {
   auto* command = app.add_subcommand("check", "check a PolyCube labelling: validity criteria and turning points");
@@ -30,6 +70,7 @@ void register_check(CLI::App& app, const GlobalOptions& /*global*/) {
     report["monotone"] = s.n_turning_points == 0;
     report["mesh"] = *mesh_path;
     report["labeling"] = *labels_path;
+    report["zero_length_edge_details"] = zero_length_edge_details(mesh, labels);
     const std::string text = fmt::format(
         "{}: {} and {}\n  charts {}  corners {}  boundaries {}  turning points {} (coarse {}, strict {})\n"
         "  opposite adjacencies {} edge / {} vertex  charts with < 4 neighbours {}  corners of valence != 3 {}\n"

@@ -72,7 +72,19 @@ nlohmann::json parameters_json(const PolycubeArguments& a) {
           {"max_iterations", o.hill_climbing.max_iterations},
           {"max_seconds", o.hill_climbing.max_seconds},
           {"full_thaw_every_stalls", o.hill_climbing.full_thaw_every_stalls},
+          {"remove_zero_length_edges", o.remove_zero_length_edges},
           {"refine_when_needed", o.refine_when_needed}};
+}
+
+nlohmann::json boundary_refinement_json(const polycut::BoundaryRefinementResult& r, bool enabled) {
+  return {{"enabled", enabled},
+          {"pair_moves_kept", r.pair_moves_kept},
+          {"corner_moves_kept", r.corner_moves_kept},
+          {"moves_rolled_back", r.moves_rolled_back},
+          {"faces_relabelled", r.faces_relabelled},
+          {"misalignment_before_deg", r.misalignment_before_deg},
+          {"misalignment_after_deg", r.misalignment_after_deg},
+          {"dropped", r.dropped}};
 }
 
 int run_polycube(PolycubeArguments& a) {
@@ -106,7 +118,7 @@ int run_polycube(PolycubeArguments& a) {
                              {"frozen_charts", result.hill_climbing.n_frozen_charts},
                              {"restarts", result.hill_climbing.n_restarts},
                              {"used_restart_strategy", result.hill_climbing.used_restart},
-                             {"turning_points_straightened", result.hill_climbing.n_straightened},
+                             {"defects_straightened", result.hill_climbing.n_straightened},
                              {"stop_reason", result.hill_climbing.stop_reason}};
   report["small_charts_removed"] = result.n_small_charts_removed;
   report["boundaries_polished"] = result.n_boundaries_polished;
@@ -119,6 +131,9 @@ int run_polycube(PolycubeArguments& a) {
   std::optional<polycut::PolycubeVolumeResult> volume;
   if (a.stage != "labeling" && result.converged) {
     a.volume.build_hex_mesh = a.stage == "hex";
+    a.volume.boundary_refinement.compactness = a.options.graph_cut.compactness;
+    a.volume.boundary_refinement.fidelity_sigma = a.options.graph_cut.fidelity_sigma;
+    a.volume.boundary_refinement.turning_points = a.options.hill_climbing.turning_points;
     volume = polycut::run_polycube_volume(result.surface, result.labels, a.volume, progress_callback());
     times.insert(times.end(), volume->times.begin(), volume->times.end());
     report["polycube"] = {{"charts", volume->n_charts},
@@ -134,6 +149,8 @@ int run_polycube(PolycubeArguments& a) {
                           {"flipped_triangles_before_improvement", volume->n_flipped_faces_initial},
                           {"split_chords", volume->n_split_chords},
                           {"absorbed_small_charts", volume->small_charts.n_absorbed},
+                          {"boundary_refinement", boundary_refinement_json(volume->boundary_refinement,
+                                                                           a.volume.boundary_refinement.enabled)},
                           {"tets", volume->tets.T.rows()},
                           {"angle_distortion", volume->distortion.angle},
                           {"area_distortion", volume->distortion.area},
@@ -174,6 +191,7 @@ int run_polycube(PolycubeArguments& a) {
   if (result.n_refinements > 0) io::write_obj(dir / "surface.obj", result.surface);
   if (volume) {
     io::write_obj(dir / "polycube.obj", volume->polycube);
+    io::write_labels(dir / "polycube_labeling.txt", volume->labeling);
     io::write_medit(dir / "polycube_tets.mesh", volume->polycube_tets);
     if (volume->has_hex) {
       io::write_medit(dir / "hex.mesh", volume->hex.hexes, volume->hex.boundary_quads);
@@ -289,6 +307,8 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
   command->add_flag("!--no-hex-sliding", a->volume.hex_smoothing.slide_boundary,
                     "keep the hex boundary vertices where the map puts them (no sliding on the input)");
   command->add_flag("!--no-refine", a->options.refine_when_needed, "never refine a mesh too coarse to label");
+  command->add_flag("!--no-boundary-refinement", a->volume.boundary_refinement.enabled,
+                    "keep the labelling's boundaries as they are (no Eq. 2.5 re-cut on the tentative PolyCube)");
   command->add_flag("--json", a->as_json, "print the report as JSON on stdout");
   command->add_flag("--png", a->png, "also write labeling.png (and polycube.png, hex.png) into the output folder");
   command->add_flag("--glb", a->glb, "also write labeling.glb (and polycube.glb, hex.glb) into the output folder");

@@ -16,30 +16,31 @@
 #include "polyskel/core/log.h"
 #include "polyskel/geometry/mesh_measures.h"
 #include "polyskel/polycut/labeling_constraints.h"
+#include "polyskel/polycut/labeling_defects.h"
 #include "polyskel/polycut/validity_repair.h"
 
 namespace polyskel::polycut {
 
 namespace {
 
-/// What a move is judged by: validity, the chart structure, the turning points.
+/// What a move is judged by: validity, the chart structure, the defects (turning points and
+/// zero-length PolyCube edges).
 struct LabelingState {
   ChartAnalysis analysis;
-  std::vector<BoundaryMonotonicity> monotonicity;
-  int turning_points = 0;
+  LabelingDefects defects;
+  int n_defects = 0;
 
   LabelingState(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency, const Labeling& labels,
-                const TurningPointOptions& options)
+                const TurningPointOptions& options, bool zero_length_edges_are_defects)
       : analysis(analyze_charts(mesh, adjacency, labels)),
-        monotonicity(analyze_monotonicity(mesh, analysis, options)) {
-    for (const auto& m : monotonicity) turning_points += m.n_turning_points;
-  }
+        defects(find_labeling_defects(mesh, analysis, options, zero_length_edges_are_defects)),
+        n_defects(defects.total()) {}
   /// Is `candidate` better? Validity never lost, at most `new_charts_allowed` charts
-  /// created (small charts may be absorbed by their neighbours), fewer turning points.
+  /// created (small charts may be absorbed by their neighbours), fewer defects.
   [[nodiscard]] bool improved_by(const LabelingState& candidate, int new_charts_allowed = 0) const {
     if (analysis.valid() && !candidate.analysis.valid()) return false;
     if (candidate.analysis.n_charts() > analysis.n_charts() + new_charts_allowed) return false;
-    return candidate.turning_points < turning_points;
+    return candidate.n_defects < n_defects;
   }
   /// Charts with fewer than `faces` faces.
   [[nodiscard]] int charts_smaller_than(size_t faces) const {
@@ -64,18 +65,18 @@ class Straightener {
 
   BoundaryStraighteningResult run(Labeling& labels) {
     BoundaryStraighteningResult result;
-    LabelingState state(mesh_, adjacency_, labels, turning_points_);
-    result.turning_points_before = state.turning_points;
-    for (int pass = 0; pass < options_.max_passes && state.turning_points > 0; ++pass) {
+    LabelingState state(mesh_, adjacency_, labels, turning_points_, options_.remove_zero_length_edges);
+    result.defects_before = state.n_defects;
+    for (int pass = 0; pass < options_.max_passes && state.n_defects > 0; ++pass) {
       bool any = false;
       // Boundaries are re-read after every kept move: indices change with the analysis.
       for (size_t b = 0; b < state.analysis.boundaries.size(); ++b) {
-        if (state.monotonicity[b].n_turning_points == 0) continue;
+        if (state.defects.boundaries[b].count == 0) continue;
         if (try_boundary(labels, state, b, result)) any = true;
       }
       if (!any) break;
     }
-    result.turning_points_after = state.turning_points;
+    result.defects_after = state.n_defects;
     return result;
   }
 
@@ -123,9 +124,9 @@ class Straightener {
         if (!outcome) continue;  // the re-cut changed nothing
         const LabelingState& next = outcome->state;
         logger().trace("straightening: boundary {} move {} radius {} factor {} region {}: charts {} -> {}, valid {}, "
-                       "turning points {} -> {}, small charts {} -> {}", b, static_cast<int>(trials[i].move),
+                       "defects {} -> {}, small charts {} -> {}", b, static_cast<int>(trials[i].move),
                        trials[i].radius, trials[i].factor, trials[i].region->size(), state.analysis.n_charts(),
-                       next.analysis.n_charts(), next.analysis.valid(), state.turning_points, next.turning_points,
+                       next.analysis.n_charts(), next.analysis.valid(), state.n_defects, next.n_defects,
                        state.charts_smaller_than(options_.min_new_chart_faces),
                        next.charts_smaller_than(options_.min_new_chart_faces));
         if (state.improved_by(next)) {
@@ -146,9 +147,10 @@ class Straightener {
       ++result.charts_created;
       return true;
     }
-    logger().debug("straightening: boundary {} ({} | {}, {} edges, axis {}) keeps its turning points at {}", b,
+    logger().debug("straightening: boundary {} ({} | {}, {} edges, axis {}{}) keeps its defects at {}", b,
                    label_name(label_a), label_name(label_b), boundary.edges.size(), boundary.axis,
-                   fmt::join(state.monotonicity[b].turning_vertices, " "));
+                   state.defects.boundaries[b].zero_length ? ", zero-length" : "",
+                   fmt::join(state.defects.boundaries[b].sites, " "));
     return false;
   }
 
@@ -171,7 +173,10 @@ class Straightener {
   /// compactness first within each move).
   std::vector<Trial> plan_trials(const Labeling& labels, const LabelingState& state, size_t b) const {
     const ChartBoundary& boundary = state.analysis.boundaries[b];
-    const auto& turning = state.monotonicity[b].turning_vertices;
+    // A zero-length edge is removed as a whole (Flip: the plane chart at its ends takes it
+    // over), so its regions grow from every vertex of it.
+    const BoundaryDefects& defects = state.defects.boundaries[b];
+    const auto& turning = defects.zero_length ? boundary.vertices : defects.sites;
     const int label_a = state.analysis.chart_label[static_cast<size_t>(boundary.chart_a)];
     const int label_b = state.analysis.chart_label[static_cast<size_t>(boundary.chart_b)];
     std::vector<Trial> trials;
@@ -214,10 +219,10 @@ class Straightener {
     });
     if (std::all_of(trial.region->begin(), trial.region->end(), [&](int f) { return candidate(f) == labels(f); }))
       return std::nullopt;
-    LabelingState next(mesh_, adjacency_, candidate, turning_points_);
+    LabelingState next(mesh_, adjacency_, candidate, turning_points_, options_.remove_zero_length_edges);
     if (!next.analysis.valid() && state.analysis.valid()) {
       repair_validity(mesh_, adjacency_, problem_, candidate, allowed_);
-      next = LabelingState(mesh_, adjacency_, candidate, turning_points_);
+      next = LabelingState(mesh_, adjacency_, candidate, turning_points_, options_.remove_zero_length_edges);
     }
     return Outcome{std::move(candidate), std::move(next)};
   }
@@ -231,7 +236,7 @@ class Straightener {
     const Eigen::VectorXd areas = geometry::face_areas(mesh_);
     normals_ = geometry::face_normals(mesh_);
     max_feature_angle_ = max_feature_angle_rad;
-    LabelingState state(mesh_, adjacency_, labels, turning_points_);
+    LabelingState state(mesh_, adjacency_, labels, turning_points_, options_.remove_zero_length_edges);
     const int charts_before = state.analysis.n_charts();
     std::vector<char> tried(static_cast<size_t>(mesh_.n_faces()), 0);
     while (true) {
@@ -241,18 +246,18 @@ class Straightener {
       for (int f : faces) tried[static_cast<size_t>(f)] = 1;
       const size_t n_faces = faces.size();
       dissolve_chart(labels, state, chart, [&](Labeling& candidate, LabelingState& next) {
-        if (next.analysis.valid() && state.turning_points == 0 && next.turning_points > 0 &&
+        if (next.analysis.valid() && state.n_defects == 0 && next.n_defects > 0 &&
             next.analysis.n_charts() < state.analysis.n_charts()) {
           // The neighbours closed over the chart with a bend: straighten it out (only on a
           // monotone labelling, where the new turning points are the only ones).
           run(candidate);
-          next = LabelingState(mesh_, adjacency_, candidate, turning_points_);
+          next = LabelingState(mesh_, adjacency_, candidate, turning_points_, options_.remove_zero_length_edges);
         }
         logger().trace("small charts: chart {} ({} faces): charts {} -> {}, small {} -> {}, valid {}, "
-                       "turning points {} -> {}", chart, n_faces, state.analysis.n_charts(), next.analysis.n_charts(),
+                       "defects {} -> {}", chart, n_faces, state.analysis.n_charts(), next.analysis.n_charts(),
                        state.charts_smaller_than(max_faces), next.charts_smaller_than(max_faces),
-                       next.analysis.valid(), state.turning_points, next.turning_points);
-        return next.analysis.valid() && next.turning_points <= state.turning_points &&
+                       next.analysis.valid(), state.n_defects, next.n_defects);
+        return next.analysis.valid() && next.n_defects <= state.n_defects &&
                next.analysis.n_charts() < state.analysis.n_charts() &&
                next.charts_smaller_than(max_faces) < state.charts_smaller_than(max_faces);
       });
@@ -266,7 +271,7 @@ class Straightener {
   /// were: the boundaries move back towards the fidelity optimum where they can. Returns the
   /// boundaries moved.
   int polish_boundaries(Labeling& labels, double radius_in_edges) {
-    LabelingState state(mesh_, adjacency_, labels, turning_points_);
+    LabelingState state(mesh_, adjacency_, labels, turning_points_, options_.remove_zero_length_edges);
     int moved = 0;
     for (size_t b = 0; b < state.analysis.boundaries.size(); ++b) {
       const ChartBoundary boundary = state.analysis.boundaries[b];
@@ -281,10 +286,10 @@ class Straightener {
       recut(candidate, region, static_cast<std::uint8_t>((1u << label_a) | (1u << label_b)), 1.0,
             [](int) { return std::uint8_t{0}; });
       if (candidate == labels) continue;
-      LabelingState next(mesh_, adjacency_, candidate, turning_points_);
+      LabelingState next(mesh_, adjacency_, candidate, turning_points_, options_.remove_zero_length_edges);
       if (next.analysis.valid() != state.analysis.valid() || next.analysis.n_charts() != state.analysis.n_charts() ||
           next.analysis.boundaries.size() != state.analysis.boundaries.size() ||
-          next.turning_points > state.turning_points)
+          next.n_defects > state.n_defects)
         continue;
       labels = std::move(candidate);
       state = std::move(next);
@@ -318,7 +323,7 @@ class Straightener {
           return owner == chart || labels(f) != label ? bit : std::uint8_t{0};
         });
         if (candidate == labels) continue;
-        LabelingState next(mesh_, adjacency_, candidate, turning_points_);
+        LabelingState next(mesh_, adjacency_, candidate, turning_points_, options_.remove_zero_length_edges);
         if (!accept(candidate, next)) continue;
         labels = std::move(candidate);
         state = std::move(next);

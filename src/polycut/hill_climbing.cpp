@@ -12,6 +12,7 @@
 #include "polyskel/core/timer.h"
 #include "polyskel/geometry/mesh_measures.h"
 #include "polyskel/polycut/labeling_constraints.h"
+#include "polyskel/polycut/labeling_defects.h"
 #include "polyskel/polycut/validity_repair.h"
 
 namespace polyskel::polycut {
@@ -30,11 +31,11 @@ struct Branch {
   Labeling labels;
   Eigen::Matrix<double, Eigen::Dynamic, 6> bias;
   ChartAnalysis analysis;
-  std::vector<BoundaryMonotonicity> monotonicity;
-  int n_turning_points = 0;
+  LabelingDefects defects;  ///< turning points and zero-length PolyCube edges
+  int n_defects = 0;
   int n_charts = 0;
   bool valid = false;
-  [[nodiscard]] bool solved() const { return valid && n_turning_points == 0; }
+  [[nodiscard]] bool solved() const { return valid && n_defects == 0; }
 };
 
 class HillClimber {
@@ -53,8 +54,10 @@ class HillClimber {
         mean_edge_length_(geometry::mean_edge_length(mesh)),
         allowed_(static_cast<size_t>(mesh.n_faces()), kAllLabels),
         frozen_(static_cast<size_t>(mesh.n_faces()), 0) {
+    straightening_ = options.straightening;
+    straightening_.remove_zero_length_edges = options.zero_length_edges_are_defects;
     // The light straightening after each step (straighten_in_steps): two-chart moves only.
-    step_straightening_ = options.straightening;
+    step_straightening_ = straightening_;
     step_straightening_.corner_moves = false;
     step_straightening_.radii_in_edges = {3.0, 6.0};
     step_straightening_.compactness_factors = {3.0};
@@ -74,9 +77,9 @@ class HillClimber {
     std::vector<Branch> branches(kNumBranches, start);
     bool restart = options_.strategy == HillClimbingStrategy::Restart;
     result.used_restart = restart;
-    int best_turning_points = std::numeric_limits<int>::max();
+    int best_defects = std::numeric_limits<int>::max();
     int last_progress = 0;
-    const int initial_tp = branches[0].n_turning_points;
+    const int initial_defects = branches[0].n_defects;
     int solved = find_solved(branches);
     while (solved < 0) {
       if (result.iterations >= options_.max_iterations) {
@@ -93,11 +96,11 @@ class HillClimber {
       });
       const int newly_frozen = restart ? restart_on_event(branches, result) : freeze_good_charts(branches);
       result.n_frozen_charts += newly_frozen;
-      int min_tp = std::numeric_limits<int>::max();
-      for (const auto& branch : branches) min_tp = std::min(min_tp, branch.n_turning_points);
-      if (newly_frozen > 0 || min_tp < best_turning_points) {
+      int min_defects = std::numeric_limits<int>::max();
+      for (const auto& branch : branches) min_defects = std::min(min_defects, branch.n_defects);
+      if (newly_frozen > 0 || min_defects < best_defects) {
         last_progress = result.iterations;
-        best_turning_points = std::min(best_turning_points, min_tp);
+        best_defects = std::min(best_defects, min_defects);
       }
       remember_if_best(branches);
       if (options_.strategy == HillClimbingStrategy::Auto &&
@@ -116,24 +119,24 @@ class HillClimber {
         // charts is often solved in a few dozen iterations from a fresh start (bimba: 1
         // turning point left after 600 iterations, solved in 42 restarted from there).
         ++n_stalls_;
-        result.n_thawed_charts += n_stalls_ % options_.full_thaw_every_stalls == 0 ? thaw_all() : thaw_near_turning_points(best);
-        result.n_dissolved_charts += dissolve_charts_at_turning_points(best);
+        result.n_thawed_charts += n_stalls_ % options_.full_thaw_every_stalls == 0 ? thaw_all() : thaw_near_defects(best);
+        result.n_dissolved_charts += dissolve_charts_at_defects(best);
         for (auto& branch : branches) {
           branch = best;
           branch.bias.setZero();
         }
         last_progress = result.iterations;
-        best_turning_points = std::numeric_limits<int>::max();
+        best_defects = std::numeric_limits<int>::max();
       }
       solved = find_solved(branches);
-      logger().debug("hill climbing {}: {:.2f}s, frozen {}, turning points per branch {} {} {} {} {} {}",
-                     result.iterations, timer.seconds(), result.n_frozen_charts, branches[0].n_turning_points,
-                     branches[1].n_turning_points, branches[2].n_turning_points, branches[3].n_turning_points,
-                     branches[4].n_turning_points, branches[5].n_turning_points);
-      if (initial_tp > 0)
+      logger().debug("hill climbing {}: {:.2f}s, frozen {}, defects per branch {} {} {} {} {} {}",
+                     result.iterations, timer.seconds(), result.n_frozen_charts, branches[0].n_defects,
+                     branches[1].n_defects, branches[2].n_defects, branches[3].n_defects,
+                     branches[4].n_defects, branches[5].n_defects);
+      if (initial_defects > 0)
         report_progress(progress, "hill climbing",
                         std::max(static_cast<double>(result.iterations) / options_.max_iterations,
-                                 1.0 - static_cast<double>(min_tp) / initial_tp));
+                                 1.0 - static_cast<double>(min_defects) / initial_defects));
     }
     if (solved < 0) {
       // Out of time or iterations: the best labelling seen (the search may have wandered off
@@ -153,16 +156,16 @@ class HillClimber {
  private:
   void evaluate(Branch& branch) const {
     branch.analysis = analyze_charts(mesh_, adjacency_, branch.labels);
-    branch.monotonicity = analyze_monotonicity(mesh_, branch.analysis, options_.turning_points);
-    branch.n_turning_points = 0;
-    for (const auto& m : branch.monotonicity) branch.n_turning_points += m.n_turning_points;
+    branch.defects = find_labeling_defects(mesh_, branch.analysis, options_.turning_points,
+                                           options_.zero_length_edges_are_defects);
+    branch.n_defects = branch.defects.total();
     branch.n_charts = branch.analysis.n_charts();
     branch.valid = branch.analysis.valid();
   }
 
-  /// Valid first, then fewer turning points.
+  /// Valid first, then fewer defects.
   static bool better(const Branch& x, const Branch& y) {
-    return std::pair(!x.valid, x.n_turning_points) < std::pair(!y.valid, y.n_turning_points);
+    return std::pair(!x.valid, x.n_defects) < std::pair(!y.valid, y.n_defects);
   }
 
   /// Keeps a copy of the best labelling of the search so far.
@@ -171,27 +174,28 @@ class HillClimber {
     if (!best_seen_ || better(best, *best_seen_)) best_seen_ = best;
   }
 
-  /// Straightens the boundaries of a valid branch that still has turning points (faces
-  /// barred by `allowed` stay). Returns true when the branch is solved.
+  /// Straightens the boundaries of a valid branch that still has defects (faces barred by
+  /// `allowed` stay). Returns true when the branch is solved.
   bool straighten(Branch& branch, const std::vector<std::uint8_t>& allowed, HillClimbingResult& result) const {
-    if (!options_.straighten_boundaries || !branch.valid || branch.n_turning_points == 0) return branch.solved();
+    if (!options_.straighten_boundaries || !branch.valid || branch.n_defects == 0) return branch.solved();
     const auto stats = straighten_turning_points(mesh_, adjacency_, problem_, branch.labels, allowed,
-                                                 options_.turning_points, options_.straightening);
-    result.n_straightened += stats.turning_points_before - stats.turning_points_after;
-    logger().debug("straightening: {} -> {} turning points ({} of {} moves kept)", stats.turning_points_before,
-                   stats.turning_points_after, stats.moves_kept, stats.moves_tried);
+                                                 options_.turning_points, straightening_);
+    result.n_straightened += stats.defects_before - stats.defects_after;
+    logger().debug("straightening: {} -> {} defects ({} of {} moves kept)", stats.defects_before,
+                   stats.defects_after, stats.moves_kept, stats.moves_tried);
     evaluate(branch);
     return branch.solved();
   }
 
-  /// Biases the fidelity around every active turning point and re-cuts there.
+  /// Biases the fidelity around every active turning point (and zero-length edge) and
+  /// re-cuts there.
   void step(Branch& branch, int b) const {
     const int axis = kBranchAxis[static_cast<size_t>(b)];
     const double delta = kBranchSign[static_cast<size_t>(b)] * options_.bias_delta * bias_scale_;
     std::vector<int> near, region;
     std::vector<char> in_region(static_cast<size_t>(mesh_.n_faces()), 0);
-    for (const auto& m : branch.monotonicity)
-      for (int v : m.turning_vertices) {
+    for (const auto& boundary : branch.defects.boundaries)
+      for (int v : boundary.sites) {
         near.clear();
         locator_.faces_near(mesh_.vertex(v), radius_, near);
         for (int f : near)
@@ -212,7 +216,7 @@ class HillClimber {
       repair_validity(mesh_, adjacency_, problem_, branch.labels, allowed_);
       evaluate(branch);
     }
-    if (options_.straighten_in_steps && branch.valid && branch.n_turning_points > 0) {
+    if (options_.straighten_in_steps && branch.valid && branch.n_defects > 0) {
       straighten_turning_points(mesh_, adjacency_, problem_, branch.labels, allowed_, options_.turning_points,
                                 step_straightening_);
       evaluate(branch);
@@ -228,7 +232,7 @@ class HillClimber {
     for (int b : a.chart_boundaries[static_cast<size_t>(c)]) {
       const auto& boundary = a.boundaries[static_cast<size_t>(b)];
       if (boundary.loop || boundary.axis < 0) return false;
-      if (branch.monotonicity[static_cast<size_t>(b)].n_turning_points > 0) return false;
+      if (branch.defects.boundaries[static_cast<size_t>(b)].count > 0) return false;
       for (int end : {boundary.vertices.front(), boundary.vertices.back()})
         if (a.vertex_charts.row_size(end) >= 3 && a.boundary_valence[static_cast<size_t>(end)] != 3)
           return false;
@@ -289,7 +293,7 @@ class HillClimber {
   /// squeezed between larger ones. On a stall, the smaller chart of each non-monotone
   /// boundary is dissolved into its neighbours (its label forbidden on it, a local re-cut),
   /// as §2.4.2 merges charts with too few boundaries. Returns how many were dissolved.
-  int dissolve_charts_at_turning_points(Branch& branch) {
+  int dissolve_charts_at_defects(Branch& branch) {
     std::vector<std::uint8_t> masks = allowed_;
     std::vector<int> seeds;
     std::vector<char> done(static_cast<size_t>(branch.analysis.n_charts()), 0);
@@ -305,7 +309,7 @@ class HillClimber {
       ++dissolved;
     };
     for (size_t b = 0; b < branch.analysis.boundaries.size(); ++b) {
-      if (branch.monotonicity[b].n_turning_points == 0) continue;
+      if (branch.defects.boundaries[b].count == 0) continue;
       const auto& boundary = branch.analysis.boundaries[b];
       const auto size = [&](int c) { return branch.analysis.chart_faces[static_cast<size_t>(c)].size(); };
       const int chart = size(boundary.chart_a) <= size(boundary.chart_b) ? boundary.chart_a : boundary.chart_b;
@@ -352,11 +356,11 @@ class HillClimber {
     for (const auto& chart : frozen_charts_) apply_frozen_chart(chart);
   }
 
-  int thaw_near_turning_points(const Branch& branch) {
+  int thaw_near_defects(const Branch& branch) {
     std::vector<char> near_tp(static_cast<size_t>(mesh_.n_faces()), 0);
     std::vector<int> near;
-    for (const auto& m : branch.monotonicity)
-      for (int v : m.turning_vertices) {
+    for (const auto& boundary : branch.defects.boundaries)
+      for (int v : boundary.sites) {
         near.clear();
         locator_.faces_near(mesh_.vertex(v), 2.0 * radius_, near);
         for (int f : near) near_tp[static_cast<size_t>(f)] = 1;
@@ -498,6 +502,7 @@ class HillClimber {
   std::vector<FrozenChart> frozen_charts_;
   int n_stalls_ = 0;  ///< stalls of the auto strategy so far
   std::optional<Branch> best_seen_;
+  BoundaryStraighteningOptions straightening_;
   BoundaryStraighteningOptions step_straightening_;
 };
 

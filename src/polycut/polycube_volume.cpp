@@ -6,18 +6,50 @@
 #include "polycut/detail/self_intersection.h"
 #include "polyskel/core/log.h"
 #include "polyskel/geometry/mesh_measures.h"
+#include "polyskel/polycut/polycube_deformation.h"
 
 namespace polyskel::polycut {
 
 void PolycubeVolumeOptions::validate() const {
   small_charts.validate();
   tet_meshing.validate();
+  boundary_refinement.validate();
   positioning.validate();
   surface_map.validate();
   quantization.validate();
   hex_meshing.validate();
   hex_smoothing.validate();
 }
+
+namespace {
+
+/// §2.4.3: the tentative PolyCube of Eq. 2.4, then the boundary refinement of Eq. 2.5 on it.
+/// A refined labelling with chart chords has them split (and the volume meshed again); if the
+/// split surface would self-intersect, the refinement is dropped.
+void refine_labeling_on_tentative_polycube(PolycubeVolumeResult& result, TetMeshingResult& volume,
+                                           const PolycubeVolumeOptions& options) {
+  const PolycubeDeformationResult tentative =
+      deform_towards_polycube(result.surface, volume, result.labeling, options.positioning.deformation);
+  Labeling refined = result.labeling;
+  result.boundary_refinement = refine_boundaries(
+      result.surface, tentative.V.topRows(result.surface.n_vertices()), refined, options.boundary_refinement);
+  if (result.boundary_refinement.faces_relabelled == 0) return;
+  TriMesh split = result.surface;
+  const int chords = split_chart_chords(split, refined);
+  if (chords > 0 && detail::find_self_intersection(split)) {
+    logger().warn("boundary refinement dropped: splitting its {} chart chords would make the surface self-intersect",
+                  chords);
+    result.boundary_refinement.dropped = true;
+    return;
+  }
+  result.labeling = std::move(refined);
+  if (chords == 0) return;
+  result.surface = std::move(split);
+  result.n_split_chords += chords;
+  volume = tetrahedralize_interior(result.surface, options.tet_meshing);
+}
+
+}  // namespace
 
 PolycubeVolumeResult run_polycube_volume(const TriMesh& input_surface, const Labeling& input_labeling,
                                          const PolycubeVolumeOptions& options, const ProgressCallback& progress) {
@@ -38,10 +70,16 @@ PolycubeVolumeResult run_polycube_volume(const TriMesh& input_surface, const Lab
     result.labeling = absorbed_labeling;
     result.n_split_chords = 0;
   }
+  TetMeshingResult volume = tetrahedralize_interior(result.surface, options.tet_meshing);
+  result.times.emplace_back("tet meshing", timer.seconds());
+  if (options.boundary_refinement.enabled) {
+    timer.reset();
+    report_progress(progress, "boundary refinement", 0.0);
+    refine_labeling_on_tentative_polycube(result, volume, options);
+    result.times.emplace_back("boundary refinement", timer.seconds());
+  }
   const TriMesh& surface = result.surface;
   const Labeling& labeling = result.labeling;
-  const TetMeshingResult volume = tetrahedralize_interior(surface, options.tet_meshing);
-  result.times.emplace_back("tet meshing", timer.seconds());
 
   timer.reset();
   const PolycubePositioningResult positioned = position_polycube(surface, volume, labeling, options.positioning, progress);

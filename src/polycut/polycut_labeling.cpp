@@ -48,6 +48,16 @@ LabelingSummary summarize_labeling(const TriMesh& mesh, const Labeling& labels,
 
 namespace {
 
+/// "3 turning points", "1 zero-length PolyCube edge", or both.
+std::string defects_left(const LabelingSummary& s) {
+  auto count = [](int n, const char* what) { return std::to_string(n) + " " + what + (n == 1 ? "" : "s"); };
+  std::string text;
+  if (s.n_turning_points > 0) text = count(s.n_turning_points, "turning point");
+  if (s.n_zero_length_edges > 0)
+    text += (text.empty() ? "" : " and ") + count(s.n_zero_length_edges, "zero-length PolyCube edge");
+  return text;
+}
+
 void require_closed_manifold(const TriMesh& mesh) {
   if (mesh.n_faces() == 0) throw TopologyError("the mesh has no triangles");
   const auto report = geometry::compute_topology_report(mesh);
@@ -55,6 +65,27 @@ void require_closed_manifold(const TriMesh& mesh) {
   if (!defect.empty()) throw TopologyError("a PolyCube needs a closed manifold mesh: " + defect);
   if (report.n_degenerate_faces > 0)
     logger().warn("{} degenerate triangles: they take their neighbours' labels", report.n_degenerate_faces);
+}
+
+/// The hill climbing from `labels`, then the small-chart removal and the polish; the stages'
+/// times are appended, the result and its summary replace those of `result`.
+void search_and_clean(const TriMesh& surface, const geometry::MeshAdjacency& adjacency, const PolycubeEnergy& problem,
+                      const Labeling& labels, const HillClimbingOptions& search, const PolycubeLabelingOptions& options,
+                      const ProgressCallback& progress, PolycubeLabelingResult& result) {
+  Timer timer;
+  result.hill_climbing = hill_climb_labeling(surface, adjacency, problem, labels, search, progress);
+  result.stage_seconds.emplace_back("hill_climbing", timer.seconds());
+  result.labels = result.hill_climbing.labels;
+  timer.reset();
+  result.n_small_charts_removed +=
+      remove_small_charts(surface, adjacency, problem, result.labels, options.small_charts, search.turning_points);
+  result.stage_seconds.emplace_back("small_charts", timer.seconds());
+  timer.reset();
+  if (options.polish_radius_in_edges > 0.0)
+    result.n_boundaries_polished += polish_boundaries(surface, adjacency, problem, result.labels,
+                                                      options.polish_radius_in_edges, search.turning_points);
+  result.stage_seconds.emplace_back("polish", timer.seconds());
+  result.final = summarize_labeling(surface, result.labels, search.turning_points);
 }
 
 /// One labelling attempt on a fixed surface.
@@ -72,27 +103,31 @@ void label_surface(const TriMesh& surface, const Labeling* start, const Polycube
   }
   result.stage_seconds.emplace_back("graph_cut", timer.seconds());
   result.initial = summarize_labeling(surface, labels, options.hill_climbing.turning_points);
+  result.n_small_charts_removed = 0;
+  result.n_boundaries_polished = 0;
 
   timer.reset();
   result.repair = repair_validity(surface, adjacency, problem, labels, {}, options.repair);
   result.stage_seconds.emplace_back("validity_repair", timer.seconds());
 
-  timer.reset();
-  result.hill_climbing = hill_climb_labeling(surface, adjacency, problem, labels, options.hill_climbing, progress);
-  result.stage_seconds.emplace_back("hill_climbing", timer.seconds());
-  result.labels = result.hill_climbing.labels;
-  timer.reset();
-  result.n_small_charts_removed =
-      remove_small_charts(surface, adjacency, problem, result.labels, options.small_charts,
-                          options.hill_climbing.turning_points);
-  result.stage_seconds.emplace_back("small_charts", timer.seconds());
-  timer.reset();
-  if (options.polish_radius_in_edges > 0.0)
-    result.n_boundaries_polished = polish_boundaries(surface, adjacency, problem, result.labels,
-                                                     options.polish_radius_in_edges, options.hill_climbing.turning_points);
-  result.stage_seconds.emplace_back("polish", timer.seconds());
-  result.final = summarize_labeling(surface, result.labels, options.hill_climbing.turning_points);
-  result.converged = result.final.valid && result.final.n_turning_points == 0;
+  search_and_clean(surface, adjacency, problem, labels, options.hill_climbing, options, progress, result);
+  if (options.remove_zero_length_edges && result.final.valid && result.final.n_turning_points == 0 &&
+      result.final.n_zero_length_edges > 0) {
+    logger().info("{} zero-length PolyCube edges: searching again with them as defects", result.final.n_zero_length_edges);
+    HillClimbingOptions second = options.hill_climbing;
+    second.zero_length_edges_are_defects = true;
+    const HillClimbingResult first = result.hill_climbing;
+    search_and_clean(surface, adjacency, problem, result.labels, second, options, progress, result);
+    result.hill_climbing.iterations += first.iterations;
+    result.hill_climbing.n_frozen_charts += first.n_frozen_charts;
+    result.hill_climbing.n_restarts += first.n_restarts;
+    result.hill_climbing.n_thawed_charts += first.n_thawed_charts;
+    result.hill_climbing.n_dissolved_charts += first.n_dissolved_charts;
+    result.hill_climbing.n_straightened += first.n_straightened;
+    result.hill_climbing.used_restart = result.hill_climbing.used_restart || first.used_restart;
+  }
+  result.converged =
+      result.final.valid && result.final.n_turning_points == 0 && result.final.n_zero_length_edges == 0;
 }
 
 PolycubeLabelingResult run_pipeline(const TriMesh& input, const Labeling* start,
@@ -128,8 +163,7 @@ PolycubeLabelingResult run_pipeline(const TriMesh& input, const Labeling* start,
   if (result.flipped_orientation) result.surface.F.col(1).swap(result.surface.F.col(2));
   result.status = result.converged ? "valid and monotone"
                   : !result.final.valid ? "not converged: labelling invalid (" + result.hill_climbing.stop_reason + ")"
-                  : "not converged: " + std::to_string(result.final.n_turning_points) +
-                        " turning points left (" + result.hill_climbing.stop_reason + ")";
+                  : "not converged: " + defects_left(result.final) + " left (" + result.hill_climbing.stop_reason + ")";
   return result;
 }
 

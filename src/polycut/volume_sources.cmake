@@ -3,6 +3,7 @@ set(POLYCUT_VOLUME_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/small_chart_absorption.cpp
   ${CMAKE_CURRENT_LIST_DIR}/tet_meshing.cpp
   ${CMAKE_CURRENT_LIST_DIR}/polycube_deformation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/boundary_refinement.cpp
   ${CMAKE_CURRENT_LIST_DIR}/polycube_positioning.cpp
   ${CMAKE_CURRENT_LIST_DIR}/polycube_edge_orientation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/polycube_charts.cpp

@@ -12,6 +12,32 @@
 using namespace polyskel;
 using namespace polyskel::polycut;
 
+TEST(BoundaryStraightening, removes_zero_length_polycube_edges_when_asked) {
+  const int n = 8;
+  const auto cube = test::cube_with_cells(n);
+  const Labeling tongue = test::tongue_cube_labeling(cube, n);
+  const auto before = summarize_labeling(cube.mesh, tongue);
+  ASSERT_EQ(before.n_zero_length_edges, 2);
+  const auto adjacency = geometry::build_adjacency(cube.mesh);
+  const PolycubeEnergy problem(cube.mesh, adjacency, {});
+
+  Labeling labels = tongue;
+  const auto stats = straighten_turning_points(cube.mesh, adjacency, problem, labels, {});
+  const auto after = summarize_labeling(cube.mesh, labels);
+  EXPECT_EQ(stats.defects_before, before.n_turning_points + 2);
+  EXPECT_EQ(stats.defects_after, 0);
+  EXPECT_TRUE(after.valid);
+  EXPECT_EQ(after.n_turning_points, 0);
+  EXPECT_EQ(after.n_zero_length_edges, 0);
+
+  // The thesis' criterion alone counts the turning points only.
+  BoundaryStraighteningOptions thesis_only;
+  thesis_only.remove_zero_length_edges = false;
+  Labeling thesis_labels = tongue;
+  EXPECT_EQ(straighten_turning_points(cube.mesh, adjacency, problem, thesis_labels, {}, {}, thesis_only).defects_before,
+            before.n_turning_points);
+}
+
 TEST(BoundaryStraightening, removes_the_turning_points_of_a_hook_and_keeps_the_charts) {
   const int n = 8;
   const auto cube = test::cube_with_cells(n);
@@ -25,8 +51,8 @@ TEST(BoundaryStraightening, removes_the_turning_points_of_a_hook_and_keeps_the_c
   const Labeling start = labels;
   const auto stats = straighten_turning_points(cube.mesh, adjacency, problem, labels, {});
   const auto after = summarize_labeling(cube.mesh, labels);
-  EXPECT_EQ(stats.turning_points_before, before.n_turning_points);
-  EXPECT_EQ(stats.turning_points_after, 0);
+  EXPECT_EQ(stats.defects_before, before.n_turning_points);
+  EXPECT_EQ(stats.defects_after, 0);
   EXPECT_GT(stats.moves_kept, 0);
   EXPECT_TRUE(after.valid);
   EXPECT_EQ(after.n_turning_points, 0);

@@ -14,18 +14,7 @@
 using namespace polyskel;
 using namespace polyskel::polycut;
 
-namespace {
-
-Labeling relabel_cells(const test::CubeCells& cube, int side, const std::set<std::pair<int, int>>& cells, int label) {
-  Labeling labels = compute_closest_axis_labeling(cube.mesh);
-  for (int f = 0; f < cube.mesh.n_faces(); ++f) {
-    const auto& c = cube.cells[static_cast<size_t>(f)];
-    if (c[0] == side && cells.count({c[1], c[2]})) labels(f) = label;
-  }
-  return labels;
-}
-
-}  // namespace
+using test::relabel_cells;
 
 TEST(ChartAnalysis, cube_labelled_by_normals_is_valid_and_monotone) {
   for (int n : {1, 5}) {
@@ -100,10 +89,7 @@ TEST(ChartAnalysis, tongue_hanging_from_one_chart_has_a_zero_length_edge) {
   // +X side (axis 0): u = Y, w = Z. A +Y tongue hangs from the +X/+Z edge (Z index n-1). Its
   // boundary with +X runs from the +Z chart back to it (an edge along Z of length zero), and
   // its boundary with +Z from +X back to +X (along X, zero as well).
-  std::set<std::pair<int, int>> tongue;
-  for (int i = 3; i <= 4; ++i)
-    for (int j = 4; j < n; ++j) tongue.insert({i, j});
-  const Labeling labels = relabel_cells(cube, 0, tongue, 2);
+  const Labeling labels = test::tongue_cube_labeling(cube, n);
   const ChartAnalysis analysis = analyze_charts(cube.mesh, geometry::build_adjacency(cube.mesh), labels);
   std::set<std::pair<int, std::set<int>>> degenerate;  // (axis, labels of the two charts)
   for (int b : zero_length_boundaries(analysis)) {

@@ -48,4 +48,26 @@ inline polycut::Labeling hooked_cube_labeling(const CubeCells& cube, int n) {
   return labels;
 }
 
+/// The closest-axis labelling of `cube` with the triangles of `cells` ((i, j) on `side`)
+/// given `label`.
+inline polycut::Labeling relabel_cells(const CubeCells& cube, int side, const std::set<std::pair<int, int>>& cells,
+                                       int label) {
+  polycut::Labeling labels = polycut::compute_closest_axis_labeling(cube.mesh);
+  for (int f = 0; f < cube.mesh.n_faces(); ++f) {
+    const auto& c = cube.cells[static_cast<size_t>(f)];
+    if (c[0] == side && cells.count({c[1], c[2]})) labels(f) = label;
+  }
+  return labels;
+}
+
+/// +X side (axis 0): u = Y, w = Z. A +Y tongue two cells wide hangs from the +X/+Z edge: its
+/// boundary with +X runs from the +Z chart back to it, a PolyCube edge of length zero (monotone,
+/// yet not embeddable), and so does its boundary with +Z. (The tongue has two neighbours only.)
+inline polycut::Labeling tongue_cube_labeling(const CubeCells& cube, int n) {
+  std::set<std::pair<int, int>> tongue;
+  for (int i = 3; i <= 4; ++i)
+    for (int j = n / 2; j < n; ++j) tongue.insert({i, j});
+  return relabel_cells(cube, 0, tongue, 2);
+}
+
 }  // namespace polyskel::test

@@ -26,7 +26,8 @@ TEST(PolycubeVolume, l_block_pipeline_gives_an_exact_polycube_and_a_valid_map) {
   EXPECT_TRUE((result.surface.V.topRows(shape.mesh.n_vertices()).array() == shape.mesh.V.array()).all());
   EXPECT_EQ(result.surface.n_faces(), shape.mesh.n_faces() + 2 * result.n_split_chords);
   EXPECT_EQ(result.polycube_tets.T, result.tets.T);
-  EXPECT_EQ(result.times.size(), 7u);  // tets, positioning, map, quantisation, hexes, smoothing, hex metrics
+  // tets, boundary refinement, positioning, map, quantisation, hexes, smoothing, hex metrics
+  EXPECT_EQ(result.times.size(), 8u);
 }
 
 TEST(PolycubeVolume, chord_splitting_leaves_every_chart_triangle_a_free_vertex) {

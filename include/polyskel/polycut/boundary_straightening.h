@@ -39,17 +39,22 @@ struct BoundaryStraighteningOptions {
   /// more charts of fewer than `min_new_chart_faces` faces than before (no new sliver).
   bool allow_new_chart = true;
   size_t min_new_chart_faces = 12;
+  /// Count zero-length PolyCube edges as defects, next to the turning points, and move them
+  /// away (labeling_defects.h).
+  bool remove_zero_length_edges = true;
 };
 
 struct BoundaryStraighteningResult {
   int moves_tried = 0;
   int moves_kept = 0;
   int charts_created = 0;  ///< moves kept that created a chart (allow_new_chart)
-  int turning_points_before = 0;
-  int turning_points_after = 0;
+  int defects_before = 0;  ///< turning points plus zero-length edges (labeling_defects.h)
+  int defects_after = 0;
 };
 
-/// Straightens the non-monotone boundaries of `labels` in place. Faces whose `allowed`
+/// Straightens the non-monotone boundaries of `labels` in place, and removes its zero-length
+/// PolyCube edges with the same moves (labeling_defects.h): a move is kept when the defects
+/// (turning points plus zero-length edges) decrease. Faces whose `allowed`
 /// mask (may be empty: no constraint) excludes either label of a boundary never change.
 /// Deterministic: boundaries and moves are visited in a fixed order.
 BoundaryStraighteningResult straighten_turning_points(const TriMesh& mesh,

@@ -13,7 +13,9 @@
 ///   that branch's labelling and bias;
 /// - auto: fast, then restart from the best state once fast stalls.
 /// The search ends when a branch is valid with no turning point, or at the iteration or time
-/// cap with `converged = false`.
+/// cap with `converged = false`. Beyond the thesis, with `zero_length_edges_are_defects` a
+/// zero-length PolyCube edge counts as a defect like a turning point (labeling_defects.h):
+/// biased around, never frozen, and a labelling that has one is not solved.
 
 #include <cstdint>
 #include <string>
@@ -62,6 +64,10 @@ struct HillClimbingOptions {
   /// points are straightened away (boundary_straightening.h). Off: the thesis' search alone.
   bool straighten_boundaries = true;
   BoundaryStraighteningOptions straightening;
+  /// Beyond the thesis: count zero-length PolyCube edges as defects (labeling_defects.h).
+  /// Off here (the thesis' search); the labelling pipeline turns it on for a second search
+  /// when the first one ends on such an edge.
+  bool zero_length_edges_are_defects = false;
   /// Experimental: after each branch's re-cut, a light straightening (two-chart moves only,
   /// radius 3 and 6 edges), since the re-cut at the plain compactness reverts straightened
   /// boundaries to their wiggles.
@@ -70,14 +76,14 @@ struct HillClimbingOptions {
 
 struct HillClimbingResult {
   Labeling labels;
-  bool converged = false;      ///< valid with no turning point
+  bool converged = false;      ///< valid with no defect left
   int iterations = 0;
   int n_frozen_charts = 0;
   int n_restarts = 0;
   int n_thawed_charts = 0;     ///< frozen charts released again after stalls (auto strategy)
   int n_dissolved_charts = 0;  ///< small charts at stubborn turning points merged away (auto)
   bool used_restart = false;   ///< the restartable strategy ran
-  int n_straightened = 0;      ///< turning points removed by boundary straightening
+  int n_straightened = 0;      ///< defects removed by boundary straightening
   std::string stop_reason;
 };
 

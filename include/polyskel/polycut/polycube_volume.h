@@ -10,6 +10,7 @@
 
 #include "polyskel/core/progress.h"
 #include "polyskel/core/timer.h"
+#include "polyskel/polycut/boundary_refinement.h"
 #include "polyskel/polycut/hex_meshing.h"
 #include "polyskel/polycut/hex_quality.h"
 #include "polyskel/polycut/hex_smoothing.h"
@@ -22,6 +23,8 @@ namespace polyskel::polycut {
 struct PolycubeVolumeOptions {
   SmallChartAbsorptionOptions small_charts;
   TetMeshingOptions tet_meshing;
+  /// §2.4.3 boundary refinement (Eq. 2.5) on the tentative PolyCube, before the positioning.
+  BoundaryRefinementOptions boundary_refinement;
   PolycubePositioningOptions positioning;
   SurfaceMapOptions surface_map;
   PolycubeQuantizationOptions quantization;
@@ -37,6 +40,7 @@ struct PolycubeVolumeResult {
   TriMesh surface;           ///< the input with its chart chords split (split_chart_chords): same geometry
   Labeling labeling;         ///< its labelling (the input's after absorb_small_charts; split triangles keep their label)
   SmallChartAbsorptionStats small_charts;
+  BoundaryRefinementResult boundary_refinement;
   int n_split_chords = 0;
   TetMesh tets;              ///< tet mesh of the input interior (surface vertices first)
   TetMesh polycube_tets;     ///< the same tets at their PolyCube positions: the volumetric map

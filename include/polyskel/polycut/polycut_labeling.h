@@ -28,6 +28,10 @@ struct PolycubeLabelingOptions {
   /// Beyond the thesis: boundaries re-cut with the plain energy within this many mean edge
   /// lengths at the end (polish_boundaries); 0: off.
   double polish_radius_in_edges = 4.0;
+  /// Beyond the thesis: when the search ends valid and monotone with a zero-length PolyCube
+  /// edge (no PolyCube realises it), search again from there counting such edges as defects
+  /// (labeling_defects.h).
+  bool remove_zero_length_edges = true;
   bool refine_when_needed = true;   ///< 1-to-4 refinement when no valid labelling is found
   int max_refinements = 3;
   /// Only meshes this coarse are refined: a fine mesh that fails needs a better search, not
@@ -48,7 +52,7 @@ struct LabelingSummary {
   int n_charts_with_few_neighbours = 0;
   int n_corners_bad_valence = 0;
   /// Boundaries whose PolyCube edge has zero length (zero_length_boundaries): valid by §2.3 and
-  /// the checker, yet not embeddable; reported, not yet avoided by the search.
+  /// the checker, yet not embeddable; the search removes them like turning points.
   int n_zero_length_edges = 0;
   bool valid = false;
   double fidelity_mean_deg = 0.0;        ///< area-weighted mean angle normal/label
@@ -63,7 +67,7 @@ struct PolycubeLabelingResult {
   Labeling labels;                 ///< one label per triangle of `surface`
   int n_refinements = 0;           ///< 1-to-4 refinements applied (0: surface == input)
   bool flipped_orientation = false;///< input faces were oriented inwards (labels use outward normals)
-  bool converged = false;          ///< valid and every boundary monotone
+  bool converged = false;          ///< valid, every boundary monotone, no zero-length edge
   std::string status;              ///< "valid and monotone", or why not
   LabelingSummary initial;         ///< after the first graph cut
   LabelingSummary final;
