@@ -15,8 +15,8 @@ checker=$shared/tools/polycube_check.py
 py=/usr/bin/python3
 [ -f "$checker" ] || { echo "no ../shared: nothing to benchmark"; exit 0; }
 mkdir -p "$out"
-echo "| model | triangles | refined | charts | smallest chart (faces) | corners | TP before | TP after (ours) | checker valid | checker TP coarse | fidelity (deg) | seconds | status |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| model | triangles | refined | charts | smallest chart (faces) | corners | TP before | TP after (ours) | zero-length edges | checker valid | checker TP coarse | fidelity (deg) | seconds | status |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for mesh in "$shared"/data/polycube/*.obj "$shared"/data/polycube/*.off "$shared"/data/cad/*.obj "$shared"/data/cad/*.off; do
   name=$(basename "$mesh")
   case "$name" in *lion_vase_poly*) continue;; esac
@@ -27,7 +27,7 @@ for mesh in "$shared"/data/polycube/*.obj "$shared"/data/polycube/*.off "$shared
   rc=$?
   secs=$(echo "$(date +%s.%N) - $start" | bc)
   if [ ! -f "$dir/report.json" ]; then
-    echo "| $name | | | | | | | | | | | $(printf %.1f "$secs") | refused (rc $rc): $(head -c 120 "$dir.err") |"
+    echo "| $name | | | | | | | | | | | | $(printf %.1f "$secs") | refused (rc $rc): $(head -c 120 "$dir.err") |"
     continue
   fi
   surface=$mesh
@@ -40,9 +40,9 @@ c = json.load(open(sys.argv[2])) if os.path.exists(sys.argv[2]) else {}
 charts = c.get("details", {}).get("charts", [])
 smallest = min((chart["n_tris"] for chart in charts), default="")
 f = r["final"]
-print("| %s | %d | %s | %d | %s | %d | %d | %d | %s | %s | %.1f | %.1f | %s |" % (
+print("| %s | %d | %s | %d | %s | %d | %d | %d | %d | %s | %s | %.1f | %.1f | %s |" % (
     sys.argv[3], r["triangles"], r["refinements"] or "", f["charts"], smallest, f["corners"], r["initial"]["turning_points"],
-    f["turning_points"], c.get("valid"), c.get("n_turning_points_coarse"), f["fidelity_mean_deg"],
+    f["turning_points"], f.get("zero_length_edges", 0), c.get("valid"), c.get("n_turning_points_coarse"), f["fidelity_mean_deg"],
     float(sys.argv[4]), r["status"]))
 PY
 done

@@ -37,6 +37,12 @@ struct LabelingState {
         n_defects(defects.total()) {}
   /// Is `candidate` better? Validity never lost, at most `new_charts_allowed` charts
   /// created (small charts may be absorbed by their neighbours), fewer defects.
+  /// Has `candidate` no more turning points and no more zero-length edges? (Each on its own:
+  /// a clean-up must not trade one for the other.)
+  [[nodiscard]] bool no_new_defects_in(const LabelingState& candidate) const {
+    return candidate.defects.n_turning_points <= defects.n_turning_points &&
+           candidate.defects.n_zero_length_edges <= defects.n_zero_length_edges;
+  }
   [[nodiscard]] bool improved_by(const LabelingState& candidate, int new_charts_allowed = 0) const {
     if (analysis.valid() && !candidate.analysis.valid()) return false;
     if (candidate.analysis.n_charts() > analysis.n_charts() + new_charts_allowed) return false;
@@ -257,7 +263,7 @@ class Straightener {
                        "defects {} -> {}", chart, n_faces, state.analysis.n_charts(), next.analysis.n_charts(),
                        state.charts_smaller_than(max_faces), next.charts_smaller_than(max_faces),
                        next.analysis.valid(), state.n_defects, next.n_defects);
-        return next.analysis.valid() && next.n_defects <= state.n_defects &&
+        return next.analysis.valid() && state.no_new_defects_in(next) &&
                next.analysis.n_charts() < state.analysis.n_charts() &&
                next.charts_smaller_than(max_faces) < state.charts_smaller_than(max_faces);
       });
@@ -289,7 +295,7 @@ class Straightener {
       LabelingState next(mesh_, adjacency_, candidate, turning_points_, options_.remove_zero_length_edges);
       if (next.analysis.valid() != state.analysis.valid() || next.analysis.n_charts() != state.analysis.n_charts() ||
           next.analysis.boundaries.size() != state.analysis.boundaries.size() ||
-          next.n_defects > state.n_defects)
+          !state.no_new_defects_in(next))
         continue;
       labels = std::move(candidate);
       state = std::move(next);
