@@ -47,6 +47,7 @@ void AccurateSkeletonOptions::validate() const {
   if (!(prune_length >= 0.0)) fail("prune_length must be >= 0");
   if (!(bridge_length >= 0.0)) fail("bridge_length must be >= 0");
   if (!(gap_length >= 0.0)) fail("gap_length must be >= 0");
+  if (!(join_length >= 0.0)) fail("join_length must be >= 0");
   if (!(join_inside_fraction >= 0.0 && join_inside_fraction <= 1.0)) fail("join_inside_fraction must be in [0, 1]");
   if (smoothing_iterations < 0 || smoothing_iterations > 1000) fail("smoothing_iterations must be in [0, 1000]");
 }
@@ -669,7 +670,7 @@ struct CurveJoiner {
     return pts;
   }
 
-  // A leaf that points at another branch (within 60 degrees) closer than gap_length x
+  // A leaf that points at another branch (within 60 degrees) closer than join_length x
   // thickness, through the inside of the shape, is joined to that branch's nearest node: the
   // cloud thins out at joints (§5.2.5), so branches often stop short of them.
   int join_leaves(const ShapeBudget& budget) const {
@@ -682,7 +683,7 @@ struct CurveJoiner {
         if (!w.live(v) || std::find(L.path.begin(), L.path.end(), v) != L.path.end()) continue;
         const Vec3 lv = w.x(v) - w.x(L.node);
         const double d = lv.norm();
-        if (d <= 0.0 || d > o.gap_length * std::max(w.r(L.node), w.r(v))) continue;
+        if (d <= 0.0 || d > o.join_length * std::max(w.r(L.node), w.r(v))) continue;
         if (L.tangent.dot(lv) < 0.5 * d) continue;
         cand.push_back({d, i, v});
       }

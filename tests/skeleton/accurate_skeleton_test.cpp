@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "polyskel/core/error.h"
 #include "polyskel/skeleton/accurate_skeleton.h"
 #include "polyskel/skeleton/perceptual_skeleton.h"
@@ -197,6 +199,35 @@ TEST(AccurateSkeleton, CurvesAcrossHolesStayInsideTheShape) {
     return (std::abs(a.x()) > 0.5 && std::abs(b.x()) > 0.5 && a.x() * b.x() > 0) ? 1.0 : 0.0;
   };
   EXPECT_EQ(compute_stats(curves_from_cloud(P, R, 0.01, o, nullptr, two_parts)).components, 2);
+}
+
+TEST(AccurateSkeleton, LeavesAreJoinedOnlyToBranchesCloseAhead) {
+  // Two parallel branches 1.5 apart (5 thicknesses), the upper one starting at x = 3: its
+  // leaf points along the lower branch, whose nearest node within 60 degrees ahead is 1.73
+  // away (5.8 thicknesses). Farther than join_length (4): not joined there; the pieces are
+  // bridged where they run side by side (x >= 3). With join_length 8 the join runs diagonally
+  // ahead of the leaf (the noisy horse's hind leg joined the chest that way, through the body).
+  const int n = 200;
+  Eigen::MatrixX3d P(n + n / 2, 3);
+  for (int i = 0; i < n; ++i) P.row(i) << 6.0 * i / (n - 1), 0.0, 0.0;
+  for (int i = 0; i < n / 2; ++i) P.row(n + i) << 3.0 + 3.0 * i / (n / 2 - 1), 1.5, 0.0;
+  const Eigen::VectorXd R = Eigen::VectorXd::Constant(P.rows(), 0.3);
+  ShapeConstraints shape;
+  shape.inside_fraction = [](const Vec3&, const Vec3&) { return 1.0; };
+  shape.max_loops = 0;
+  const auto leftmost_between = [&](const AccurateSkeletonOptions& o) {
+    AccurateSkeletonStats stats;
+    const SkeletonGraph g = curves_from_cloud(P, R, 0.01, o, &stats, shape);
+    EXPECT_EQ(compute_stats(g).components, 1);
+    double x = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < g.n_nodes(); ++i)
+      if (g.node(i).y() > 0.2 && g.node(i).y() < 1.3) x = std::min(x, g.node(i).x());
+    return x;
+  };
+  AccurateSkeletonOptions o;
+  EXPECT_GT(leftmost_between(o), 2.9);
+  o.join_length = 8.0;
+  EXPECT_LT(leftmost_between(o), 2.8);
 }
 
 TEST(AccurateSkeleton, GapCurvesAreCentredInTheShape) {

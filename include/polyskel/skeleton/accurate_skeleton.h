@@ -21,7 +21,7 @@
 /// | 1D MLS (PCA line projection) | §5.2.5 | `mls_iterations` (3), `mls_radius_px` (4) |
 /// | back-projected points outside the shape dropped | beyond §5.2.3 | - |
 /// | graph, loops, pruning, smoothing | §5.2.5 | `node_spacing`, `loop_length`, `prune_length`, `smoothing_iterations` |
-/// | curves across the cloud's holes, inside the shape, loops <= genus | beyond §5.2.5 | `gap_length`, `join_inside_fraction` |
+/// | curves across the cloud's holes, inside the shape, loops <= genus | beyond §5.2.5 | `gap_length`, `join_length`, `join_inside_fraction` |
 /// | stop rule: no new 3D points from new views | §5.2.7 asks for it | `stop_rule` (on), `stop_block` (10 views) |
 ///
 /// Deviations (and why):
@@ -58,7 +58,9 @@
 ///   leg in others meets between the legs: camel 267 of 945 points). Every curve the graph
 ///   stage adds where the cloud has holes must be at least `join_inside_fraction` inside:
 ///   gap curves, joins of a leaf to the branch it points at (within 60 degrees, closer than
-///   `gap_length` x thickness: the cloud thins out at joints, so branches stop short of them),
+///   `join_length` x thickness: the cloud thins out at joints, so branches stop short of them;
+///   a longer join ran through the body of the noisy horse, parallel to its back, where the
+///   nearest inside bridge joins the same pieces at the rump),
 ///   bridges between components (nearest inside pair first; the straight fallback within
 ///   `bridge_length` x thickness only for the components no inside pair joins), and the
 ///   loops still missing (nearest inside node pairs whose graph path is longer than
@@ -125,6 +127,9 @@ struct AccurateSkeletonOptions {
   double prune_length = 2.0;      ///< x thickness: shorter leaf branches are pruned
   double bridge_length = 3.0;     ///< x thickness: components this close are joined
   double gap_length = 8.0;        ///< x thickness: facing leaves this close are joined by a curve
+  /// x thickness: a leaf is joined to the branch it points at only this close (a branch stops
+  /// about a joint's thickness short of it; farther, the nearest inside bridge decides)
+  double join_length = 4.0;
   double join_inside_fraction = 0.95;  ///< added curves: at least this fraction inside the shape
   int smoothing_iterations = 10;  ///< Taubin lambda/mu pairs on the final polylines
   void validate() const;          ///< @throws InvalidInputError
