@@ -573,7 +573,10 @@ struct CurveJoiner {
   }
 
   // Two leaves facing each other closer than gap_length x thickness: a cubic fitted to both
-  // branch ends (parts of the axis hidden in every view, e.g. where helix turns overlap).
+  // branch ends (parts of the axis hidden in every view, e.g. where helix turns overlap). The
+  // thickness is the geometric mean of the two leaves': the two ends of one hidden stretch
+  // of a tube are alike; a thin piece (an ear) facing a thick branch (the neck) from far is
+  // not such a stretch (the thicker one's limit tied horse ears 8 neck thicknesses away).
   int close_gaps(const ShapeBudget& budget) const {
     const std::vector<Leaf> leaves = find_leaves(w);
     struct Cand {
@@ -586,7 +589,7 @@ struct CurveJoiner {
         const Leaf &A = leaves[static_cast<std::size_t>(i)], &B = leaves[static_cast<std::size_t>(j)];
         const Vec3 ab = w.x(B.node) - w.x(A.node);
         const double d = ab.norm();
-        if (d > o.gap_length * std::max(w.r(A.node), w.r(B.node)) || d <= 0.0) continue;
+        if (d > o.gap_length * std::sqrt(w.r(A.node) * w.r(B.node)) || d <= 0.0) continue;
         const Vec3 c = ab / d;
         if (A.tangent.dot(c) < 0.5 || -B.tangent.dot(c) < 0.5) continue;
         cand.push_back({d, i, j});

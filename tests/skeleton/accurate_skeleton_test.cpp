@@ -201,6 +201,30 @@ TEST(AccurateSkeleton, CurvesAcrossHolesStayInsideTheShape) {
   EXPECT_EQ(compute_stats(curves_from_cloud(P, R, 0.01, o, nullptr, two_parts)).components, 2);
 }
 
+TEST(AccurateSkeleton, GapsJoinLeavesOfAlikeThickness) {
+  // Two collinear branches whose facing ends are 1.2 apart. Both 0.3 thick (4 thicknesses
+  // apart): one tube with a hidden stretch, closed by a gap curve. A thin piece (0.05) facing
+  // the thick branch: 1.2 is 8.9 x the geometric mean (0.12), no hidden stretch of one tube
+  // (a horse's ear facing its neck); the pieces are still joined, but not by a gap curve.
+  const int n = 100;
+  Eigen::MatrixX3d P(2 * n, 3);
+  for (int i = 0; i < n; ++i) {
+    P.row(i) << -0.6 - 2.0 * i / (n - 1), 0.0, 0.0;
+    P.row(n + i) << 0.6 + 2.0 * i / (n - 1), 0.0, 0.0;
+  }
+  Eigen::VectorXd R = Eigen::VectorXd::Constant(2 * n, 0.3);
+  AccurateSkeletonOptions o;
+  ShapeConstraints shape;
+  shape.inside_fraction = [](const Vec3&, const Vec3&) { return 1.0; };
+  shape.max_loops = 0;
+  AccurateSkeletonStats stats;
+  EXPECT_EQ(compute_stats(curves_from_cloud(P, R, 0.01, o, &stats, shape)).components, 1);
+  EXPECT_EQ(stats.gaps_closed, 1);
+  R.tail(n).setConstant(0.05);
+  EXPECT_EQ(compute_stats(curves_from_cloud(P, R, 0.01, o, &stats, shape)).components, 1);
+  EXPECT_EQ(stats.gaps_closed, 0);
+}
+
 TEST(AccurateSkeleton, LeavesAreJoinedOnlyToBranchesCloseAhead) {
   // Two parallel branches 1.5 apart (5 thicknesses), the upper one starting at x = 3: its
   // leaf points along the lower branch, whose nearest node within 60 degrees ahead is 1.73

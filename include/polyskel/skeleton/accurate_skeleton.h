@@ -44,7 +44,9 @@
 ///   close a cycle longer than `loop_length` x thickness are put back (loops), leaf branches
 ///   shorter than `prune_length` x thickness are pruned, components closer than
 ///   `bridge_length` x thickness are joined, two leaves facing each other (branch tangents
-///   within 60 degrees of the line joining them) closer than `gap_length` x thickness are
+///   within 60 degrees of the line joining them) closer than `gap_length` x thickness (the
+///   geometric mean of the two leaves': a thin piece facing a thick branch from far, a horse's
+///   ear and its neck, is no hidden stretch of one tube) are
 ///   joined by a cubic fitted to both branch ends (parts of the axis hidden in every view of every
 ///   sequence, e.g. where helix turns overlap), whose points are then centred in the shape's
 ///   cross-section when the solid is known (the cubic only extrapolates the branches: on the
@@ -126,7 +128,7 @@ struct AccurateSkeletonOptions {
   double loop_length = 6.0;       ///< x thickness: shortest cycle accepted as a loop (> 2 pi)
   double prune_length = 2.0;      ///< x thickness: shorter leaf branches are pruned
   double bridge_length = 3.0;     ///< x thickness: components this close are joined
-  double gap_length = 8.0;        ///< x thickness: facing leaves this close are joined by a curve
+  double gap_length = 8.0;        ///< x thickness (the two leaves' geometric mean): facing leaves this close get a curve
   /// x thickness: a leaf is joined to the branch it points at only this close (a branch stops
   /// about a joint's thickness short of it; farther, the nearest inside bridge decides)
   double join_length = 4.0;
