@@ -179,15 +179,22 @@ TEST(AccurateSkeleton, HolesInTheCloudCloseALoopOnlyWhenTheGenusAllowsIt) {
   EXPECT_EQ(st.leaves, 2);
 }
 
-TEST(AccurateSkeleton, CurvesAcrossHolesStayInsideTheShape) {
-  // Two collinear branches whose facing ends are 1.2 apart (4 thicknesses): one tube with a
-  // hidden stretch, or two parts; only the shape test tells.
+// Two collinear branches of 100 points each along x, over [-2.6, -0.6] and [0.6, 2.6].
+Eigen::MatrixX3d collinear_branches_with_gap() {
   const int n = 100;
   Eigen::MatrixX3d P(2 * n, 3);
   for (int i = 0; i < n; ++i) {
     P.row(i) << -0.6 - 2.0 * i / (n - 1), 0.0, 0.0;
     P.row(n + i) << 0.6 + 2.0 * i / (n - 1), 0.0, 0.0;
   }
+  return P;
+}
+
+TEST(AccurateSkeleton, CurvesAcrossHolesStayInsideTheShape) {
+  // Two collinear branches whose facing ends are 1.2 apart (4 thicknesses): one tube with a
+  // hidden stretch, or two parts; only the shape test tells.
+  const Eigen::MatrixX3d P = collinear_branches_with_gap();
+  const int n = static_cast<int>(P.rows()) / 2;
   const Eigen::VectorXd R = Eigen::VectorXd::Constant(2 * n, 0.3);
   AccurateSkeletonOptions o;
   ShapeConstraints one_tube;
@@ -206,12 +213,8 @@ TEST(AccurateSkeleton, GapsJoinLeavesOfAlikeThickness) {
   // apart): one tube with a hidden stretch, closed by a gap curve. A thin piece (0.05) facing
   // the thick branch: 1.2 is 8.9 x the geometric mean (0.12), no hidden stretch of one tube
   // (a horse's ear facing its neck); the pieces are still joined, but not by a gap curve.
-  const int n = 100;
-  Eigen::MatrixX3d P(2 * n, 3);
-  for (int i = 0; i < n; ++i) {
-    P.row(i) << -0.6 - 2.0 * i / (n - 1), 0.0, 0.0;
-    P.row(n + i) << 0.6 + 2.0 * i / (n - 1), 0.0, 0.0;
-  }
+  const Eigen::MatrixX3d P = collinear_branches_with_gap();
+  const int n = static_cast<int>(P.rows()) / 2;
   Eigen::VectorXd R = Eigen::VectorXd::Constant(2 * n, 0.3);
   AccurateSkeletonOptions o;
   ShapeConstraints shape;
