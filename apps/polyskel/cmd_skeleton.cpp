@@ -67,6 +67,7 @@ nlohmann::json to_json(const SkeletonCommandOptions& o, const skeleton::Skeleton
                     {"pruned_branches", n.pruned_branches},
                     {"collapsed_branches", n.collapsed_branches},
                     {"loops_closed", n.loops_closed},
+                    {"trimmed_tips", n.trimmed_tips},
                     {"roughness_ratio", n.roughness_ratio},
                     {"noisy_parts", n.noisy_parts}};
   return {{"input", o.input},
@@ -143,6 +144,8 @@ void register_skeleton(CLI::App& app, const GlobalOptions& /*global*/) {
       ->capture_default_str();
   command->add_flag("!--no-solid", o->naive.carve_solid, "use the visual hull only (thesis), not the mesh's solid");
   command->add_flag("!--no-loops", o->naive.recover_loops, "skip loop recovery (§5.1.4): output a forest");
+  command->add_flag("!--no-tip-trimming", o->naive.trim_tips,
+                    "keep the tips of terminal branches that lie in the zone of a node farther in");
   command->add_option("--balls", o->balls, "also write the maximal balls of the nodes as a mesh (Fig. 5.15)");
   command->add_flag("--json", o->json, "machine-readable report on stdout");
   command->add_flag("--png", o->png, "also write OUT's picture (.png): the skeleton over the translucent mesh");

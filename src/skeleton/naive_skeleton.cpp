@@ -258,6 +258,7 @@ class PartSkeletonizer {
     params.loops = o_.recover_loops;
     params.max_loops = genus_;
     params.hull_radii = o_.hull_radii;
+    params.trim_tips = o_.trim_tips;
     params.prune_slack = prune_slack;
     SkeletonGraph g = detail::voxel_skeleton(grid, params, counts, topo_times);
     for (const auto& [name, s] : topo_times) add_time(name, s);
@@ -265,6 +266,7 @@ class PartSkeletonizer {
     stats_.pruned_branches += counts.pruned_branches;
     stats_.collapsed_branches += counts.collapsed_branches;
     stats_.loops_closed += counts.loops_closed;
+    stats_.trimmed_tips += counts.trimmed_tips;
     t.reset();
     g = laplacian_smoothing(g, o_.smoothing);
     for (int i = 0; i < g.n_nodes(); ++i) g.nodes.row(i) = frame_.to_world(g.node(i)).transpose();

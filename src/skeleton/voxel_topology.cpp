@@ -421,6 +421,47 @@ int collapse_branches(WorkGraph& w, double scale) {
   return collapsed;
 }
 
+// --- Tip trimming ----------------------------------------------------------------------------------
+
+// A terminal branch ends where its zone of influence reaches the end of its part: the nodes past
+// that point lie in the zone of a node farther in (|p_i - p_k| + r_i <= r_k, within the grid's
+// tolerance) and show nothing that zone does not. They are the medial axis running into the
+// corners of a blunt end (a hoof, a box): which corner wins depends on the tessellation, so they
+// made the decimated horse's skeleton differ from the clean one's by a hoof's width. Each
+// terminal branch is cut back to the farthest node k whose zone contains the zones of all the
+// nodes between it and the leaf; joints are never removed, and a lone branch loses at most half
+// of its nodes from each end.
+int trim_tips(WorkGraph& w) {
+  // The leaves before trimming: a new leaf is not trimmed again (on a tube each cut may take up
+  // to the tolerance, so repeating would eat the branch).
+  std::vector<int> leaves;
+  for (int v = 0; v < w.size(); ++v)
+    if (w.alive[static_cast<std::size_t>(v)] && w.degree(v) == 1) leaves.push_back(v);
+  int trimmed = 0;
+  for (const int leaf : leaves) {
+    if (!w.alive[static_cast<std::size_t>(leaf)] || w.degree(leaf) != 1) continue;  // the other end of a lone branch
+    std::vector<int> path{leaf};
+    const std::vector<int> rest = w.walk(leaf, w.adj[static_cast<std::size_t>(leaf)][0]);
+    path.insert(path.end(), rest.begin(), rest.end());
+    // Candidates for the new leaf: nodes before the joint (or before the middle of a lone branch).
+    const std::size_t last = w.degree(path.back()) >= 3 ? path.size() - 2 : (path.size() - 1) / 2;
+    std::size_t cut = 0;
+    for (std::size_t k = 1; k <= last && k < path.size(); ++k) {
+      const auto pk = static_cast<std::size_t>(path[k]);
+      bool contains = true;
+      for (std::size_t i = 0; i < k && contains; ++i) {
+        const auto pi = static_cast<std::size_t>(path[i]);
+        contains = (w.pos[pi] - w.pos[pk]).norm() + w.radius[pi] <= w.radius[pk] + w.tolerance;
+      }
+      if (contains) cut = k;
+    }
+    if (cut == 0) continue;
+    for (std::size_t i = 0; i < cut; ++i) w.kill(path[i], path[cut]);
+    ++trimmed;
+  }
+  return trimmed;
+}
+
 // --- Loop recovery (§5.1.4) ---------------------------------------------------------------------
 
 // True when u and v are joined by a path whose every node has a zone meeting u's or v's zone,
@@ -821,6 +862,7 @@ SkeletonGraph voxel_skeleton(const VoxelGrid& grid, const TopologyParams& params
   counts.collapsed_branches += collapse_branches(w, zone_scale);
   if (params.loops) counts.loops_closed += recover_loops(w, grid, forest, zone_scale,
                                                          params.max_loops >= 0 ? params.max_loops : hull_first_betti(grid, params.betti_closing));
+  if (params.trim_tips) counts.trimmed_tips += trim_tips(w);
   times.emplace_back("topology", timer.seconds());
   SkeletonGraph out = extract(w);
   clamp_radii_to_hull(out, grid);

@@ -116,6 +116,32 @@ TEST(NaiveSkeleton, three_armed_star_has_three_leaves_one_joint) {
   EXPECT_GT(near_axis, 0.8 * result.graph.n_nodes());
 }
 
+TEST(NaiveSkeleton, square_bar_ends_on_its_axis_not_in_a_corner) {
+  // A 16 x 2 x 2 bar: the medial axes of its blunt ends run into the corners (a hoof, a box).
+  // The tips inside the zone of a node farther in are cut (trim_tips), so the skeleton ends
+  // nearer the axis y = z = 1.
+  std::vector<std::array<int, 3>> voxels;
+  for (int x = 0; x < 16; ++x)
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) voxels.push_back({x, a, b});
+  const TriMesh bar = test::voxel_surface(voxels, 2);
+  const auto max_leaf_offset = [&](bool trim) {
+    NaiveSkeletonOptions o = test_options();
+    o.trim_tips = trim;
+    const auto r = compute_naive_skeleton(bar, o);
+    EXPECT_EQ(compute_stats(r.graph).components, 1);
+    const std::vector<int> degree = degrees(r.graph);
+    double worst = 0.0;
+    for (int i = 0; i < r.graph.n_nodes(); ++i)
+      if (degree[static_cast<std::size_t>(i)] == 1)
+        worst = std::max(worst, distance_to_segment(r.graph.node(i), Vec3(-10, 1, 1), Vec3(30, 1, 1)));
+    return worst;
+  };
+  // The corners are sqrt(2) off the axis; measured 0.65 trimmed, 1.22 untrimmed.
+  EXPECT_LT(max_leaf_offset(true), 0.75);
+  EXPECT_GT(max_leaf_offset(false), 1.0);
+}
+
 // Gaussian vertex noise of sigma_rel times the bounding-box diagonal (Table 5.1's experiment).
 // Box-Muller on the raw generator, so the shape is the same with every standard library.
 TriMesh with_vertex_noise(TriMesh mesh, double sigma_rel, std::uint64_t seed) {

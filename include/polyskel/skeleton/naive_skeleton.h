@@ -132,6 +132,13 @@ struct NaiveSkeletonOptions {
   /// decimated one (Hausdorff 5.5% instead of 4.1% of the diagonal).
   bool hull_radii = false;
   bool recover_loops = true;     ///< loop recovery of §5.1.4 (off: a forest)
+  /// After the topology recovery, each terminal branch is cut back to the farthest node whose
+  /// zone of influence (§5.1.4) contains the zones of all the nodes between it and the leaf
+  /// (|p_i - p_k| + r_i <= r_k, within one voxel diagonal): those nodes show nothing of the
+  /// shape that zone does not (the thesis' perceptual argument, applied inside a branch). They
+  /// are the medial axis running into one corner of a blunt end, a corner that the tessellation
+  /// picks (the hooves of the decimated horse). Not in the thesis.
+  bool trim_tips = true;
   bool carve_solid = true;       ///< meshes: drop hull voxels outside the solid (see above)
   SmoothingOptions smoothing;    ///< final Laplacian smoothing (§5.1.4)
   bool split_parts = true;       ///< skeletonize each connected part on its own (see above)
@@ -149,6 +156,7 @@ struct NaiveSkeletonStats {
   int pruned_branches = 0;   ///< perceptual core extraction
   int collapsed_branches = 0;///< branch collapsing
   int loops_closed = 0;      ///< loop recovery
+  int trimmed_tips = 0;      ///< terminal branches cut back (trim_tips)
   double roughness_ratio = 0.0; ///< meshes: largest fine / coarse silhouette roughness of a part (see noise_ratio)
   int noisy_parts = 0;       ///< parts whose silhouettes were smoothed as noisy
 };

@@ -62,6 +62,7 @@ struct TopologyCounts {
   int pruned_branches = 0;
   int collapsed_branches = 0;
   int loops_closed = 0;
+  int trimmed_tips = 0;
 };
 
 struct TopologyParams {
@@ -73,6 +74,7 @@ struct TopologyParams {
   /// Perceptual core extraction: a terminal branch whose end point stands out of its joint's
   /// zone by less than this (model units) is pruned too (noisy input: the noise's reach).
   double prune_slack = 0.0;
+  bool trim_tips = true;    ///< cut terminal branches back to where their zone reaches the end (trim_tips)
   bool hull_radii = false;  ///< radii = distance to the hull boundary (else Eq. 5.5's minimum)  ///< voxels of closing before the hull's b1 is counted (see hull_first_betti)
 };
 
