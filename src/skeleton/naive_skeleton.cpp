@@ -16,7 +16,6 @@
 #include "polyskel/core/error.h"
 #include "polyskel/core/log.h"
 #include "polyskel/geometry/mesh_measures.h"
-#include "polyskel/geometry/topology_report.h"
 #include "polyskel/render/camera.h"
 #include "polyskel/render/point_splatting.h"
 #include "polyskel/render/rasterizer.h"
@@ -202,9 +201,9 @@ class PartSkeletonizer {
         [&] {
           if (points_) return;
           // A closed manifold part tells its number of tunnels exactly; otherwise the hull's is used.
-          const geometry::TopologyReport topo = geometry::compute_topology_report(part);
-          if (topo.closed && topo.edge_manifold && topo.vertex_manifold) genus_ = topo.genus;
-          closed_oriented_ = topo.closed && topo.edge_manifold && topo.oriented;
+          const detail::PartTopology topo = detail::part_topology(part);
+          genus_ = topo.genus;
+          closed_oriented_ = topo.closed_oriented;
         });
     if (points_) {
       spacing_ = o.point_silhouette.spacing ? *o.point_silhouette.spacing : render::estimate_point_spacing(local_.V);

@@ -2,6 +2,7 @@
 #include "detail/shape_parts.h"
 
 #include "polyskel/geometry/point_neighbours.h"
+#include "polyskel/geometry/topology_report.h"
 
 #include <Eigen/Eigenvalues>
 
@@ -14,6 +15,89 @@
 #include <cmath>
 
 namespace polyskel::skeleton::detail {
+
+namespace {
+
+PartTopology from_full_report(const TriMesh& mesh) {
+  const geometry::TopologyReport topo = geometry::compute_topology_report(mesh);
+  PartTopology out;
+  out.closed_oriented = topo.closed && topo.edge_manifold && topo.oriented;
+  if (topo.closed && topo.edge_manifold && topo.vertex_manifold) out.genus = topo.genus;
+  return out;
+}
+
+int find_root(std::vector<int>& parent, int x) {
+  while (parent[static_cast<std::size_t>(x)] != x)
+    x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+  return x;
+}
+
+}  // namespace
+
+PartTopology part_topology(const TriMesh& mesh) {
+  const int n_vertices = mesh.n_vertices(), n_faces = mesh.n_faces();
+  if (n_faces == 0) return from_full_report(mesh);
+  // Half-edge h = 3 f + k runs from F(f, k) to F(f, k + 1).
+  const auto from = [&](int h) { return mesh.F(h / 3, h % 3); };
+  const auto to = [&](int h) { return mesh.F(h / 3, (h % 3 + 1) % 3); };
+  const int n_half = 3 * n_faces;
+  for (int f = 0; f < n_faces; ++f)
+    if (mesh.F(f, 0) == mesh.F(f, 1) || mesh.F(f, 1) == mesh.F(f, 2) || mesh.F(f, 2) == mesh.F(f, 0))
+      return from_full_report(mesh);
+  // Bucket the half-edges by their lower vertex.
+  std::vector<int> start(static_cast<std::size_t>(n_vertices) + 1, 0), bucket(static_cast<std::size_t>(n_half));
+  for (int h = 0; h < n_half; ++h) ++start[static_cast<std::size_t>(std::min(from(h), to(h))) + 1];
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int h = 0; h < n_half; ++h) bucket[static_cast<std::size_t>(fill[static_cast<std::size_t>(std::min(from(h), to(h)))]++)] = h;
+  }
+  // Closed, edge-manifold and oriented: every half-edge has exactly one twin, running backwards.
+  std::vector<int> twin(static_cast<std::size_t>(n_half), -1);
+  for (int v = 0; v < n_vertices; ++v)
+    for (int i = start[static_cast<std::size_t>(v)]; i < start[static_cast<std::size_t>(v) + 1]; ++i) {
+      const int h = bucket[static_cast<std::size_t>(i)];
+      const int other = from(h) + to(h) - v;
+      int matches = 0;
+      for (int j = start[static_cast<std::size_t>(v)]; j < start[static_cast<std::size_t>(v) + 1]; ++j) {
+        const int g = bucket[static_cast<std::size_t>(j)];
+        if (g == h || from(g) + to(g) - v != other) continue;
+        ++matches;
+        twin[static_cast<std::size_t>(h)] = g;
+      }
+      if (matches != 1 || from(twin[static_cast<std::size_t>(h)]) != to(h)) return from_full_report(mesh);
+    }
+  PartTopology out;
+  out.closed_oriented = true;
+  // Fans: cycles of h -> twin(previous half-edge of h's face), which turns around from(h).
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(n_half), 0), used(static_cast<std::size_t>(n_vertices), 0);
+  int fans = 0, n_used = 0;
+  for (int h = 0; h < n_half; ++h) {
+    if (!used[static_cast<std::size_t>(from(h))]) {
+      used[static_cast<std::size_t>(from(h))] = 1;
+      ++n_used;
+    }
+    if (seen[static_cast<std::size_t>(h)]) continue;
+    ++fans;
+    for (int g = h; !seen[static_cast<std::size_t>(g)]; g = twin[static_cast<std::size_t>(3 * (g / 3) + (g % 3 + 2) % 3)])
+      seen[static_cast<std::size_t>(g)] = 1;
+  }
+  if (fans != n_used) return out;  // a pinched vertex: the genus is not defined
+  // Genus from the Euler characteristic of each component (E = half-edges / 2).
+  std::vector<int> parent(static_cast<std::size_t>(n_vertices));
+  std::iota(parent.begin(), parent.end(), 0);
+  for (int f = 0; f < n_faces; ++f) {
+    parent[static_cast<std::size_t>(find_root(parent, mesh.F(f, 0)))] = find_root(parent, mesh.F(f, 1));
+    parent[static_cast<std::size_t>(find_root(parent, mesh.F(f, 1)))] = find_root(parent, mesh.F(f, 2));
+  }
+  std::map<int, long> twice_chi;  // root -> 2 (V - E + F); a face adds 2 - 3 (its three half-edges)
+  for (int v = 0; v < n_vertices; ++v)
+    if (used[static_cast<std::size_t>(v)]) twice_chi[find_root(parent, v)] += 2;
+  for (int f = 0; f < n_faces; ++f) twice_chi[find_root(parent, mesh.F(f, 0))] -= 1;
+  out.genus = 0;
+  for (const auto& [root, c2] : twice_chi) out.genus += static_cast<int>(std::max(0L, (2 - c2 / 2) / 2));
+  return out;
+}
 
 Frame pca_frame(const TriMesh& shape) {
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();

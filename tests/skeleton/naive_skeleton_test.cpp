@@ -9,7 +9,9 @@
 
 #include "polyskel/core/error.h"
 #include "polyskel/core/parallel.h"
+#include "polyskel/geometry/topology_report.h"
 #include "polyskel/skeleton/perceptual_skeleton.h"
+#include "skeleton/detail/shape_parts.h"
 #include "support/shapes.h"
 
 namespace polyskel::skeleton {
@@ -39,6 +41,31 @@ TEST(HemisphereDirections, twenty_one_distinct_unit_directions) {
   }
   EXPECT_EQ(hemisphere_directions(0).size(), 6u);
   EXPECT_EQ(hemisphere_directions(2).size(), 81u);
+}
+
+TEST(PartTopology, agrees_with_the_full_topology_report) {
+  const TriMesh torus = test::torus(1.0, 0.3, 24, 12);
+  TriMesh flipped = torus;  // one face turned: closed and manifold, not oriented
+  std::swap(flipped.F(0, 1), flipped.F(0, 2));
+  TriMesh open = test::capsule(0.3, 1.0, 16);  // one face removed: a border
+  open.F = open.F.topRows(open.n_faces() - 1).eval();
+  TriMesh pinched = test::merged({test::icosphere(1), test::transformed(test::icosphere(1), Eigen::Matrix3d::Identity(), Vec3(2, 0, 0))});
+  const int second = test::icosphere(1).n_vertices();  // weld a vertex of the second sphere to one of the first
+  for (Eigen::Index f = 0; f < pinched.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (pinched.F(f, k) == second) pinched.F(f, k) = 0;
+  const std::vector<TriMesh> meshes{torus, test::merged({torus, test::transformed(torus, Eigen::Matrix3d::Identity(), Vec3(5, 0, 0))}),
+                                    test::capsule(0.3, 1.0, 16), flipped, open, pinched};
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    const geometry::TopologyReport full = geometry::compute_topology_report(meshes[i]);
+    const detail::PartTopology fast = detail::part_topology(meshes[i]);
+    EXPECT_EQ(fast.closed_oriented, full.closed && full.edge_manifold && full.oriented) << "mesh " << i;
+    EXPECT_EQ(fast.genus, full.closed && full.edge_manifold && full.vertex_manifold ? full.genus : -1) << "mesh " << i;
+  }
+  EXPECT_EQ(detail::part_topology(meshes[1]).genus, 2);
+  EXPECT_FALSE(detail::part_topology(flipped).closed_oriented);
+  EXPECT_TRUE(detail::part_topology(pinched).closed_oriented);
+  EXPECT_EQ(detail::part_topology(pinched).genus, -1);
 }
 
 TEST(NaiveSkeleton, capsule_is_one_branch_on_the_axis) {

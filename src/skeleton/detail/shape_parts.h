@@ -26,6 +26,21 @@ Frame pca_frame(const TriMesh& shape);
 /// uniform sampling; `fallback` where fewer than k neighbours lie within the search cells.
 std::vector<double> local_point_spacing(const Eigen::MatrixX3d& points, int k, double fallback);
 
+/// What the naive method needs of a part's topology (geometry::TopologyReport's flags): whether
+/// it is closed, edge-manifold and consistently oriented (its silhouettes may then be drawn from
+/// one orientation of triangles), and its genus when it is also vertex-manifold (-1 otherwise).
+struct PartTopology {
+  bool closed_oriented = false;
+  int genus = -1;
+};
+
+/// Same flags as geometry::compute_topology_report, without its adjacency, duplicate and area
+/// passes: the half-edges are bucketed by their lower vertex (counting sort) and matched with
+/// their twins; the fans around each vertex are the cycles of "twin of the previous half-edge".
+/// Meshes that are not closed, edge-manifold and oriented, or have a face with a repeated
+/// vertex, go to the full report.
+PartTopology part_topology(const TriMesh& mesh);
+
 /// Connected parts of a mesh after welding coincident vertices (see naive_skeleton.h): parts
 /// with less than 0.5% of the area are attached to the part whose bounding box holds them
 /// (dropped otherwise), parts nested inside another part are merged into it, and a mesh whose
