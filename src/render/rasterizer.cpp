@@ -34,9 +34,14 @@ struct ProjectedVertex {
 
 std::vector<ProjectedVertex> project_vertices(const TriMesh& mesh, const OrthoCamera& camera) {
   std::vector<ProjectedVertex> out(static_cast<std::size_t>(mesh.n_vertices()));
+  // std::llround (halves away from zero), inline: the libm call was 3% of a skeleton's
+  // instructions. |s| <= 2^28, so the truncation and the difference s - t are exact.
   const auto snap = [](double u) {
-    u = std::clamp(u, -kClampPixels, kClampPixels);
-    return static_cast<std::int64_t>(std::llround(u * static_cast<double>(kOne)));
+    if (!(u == u)) return std::int64_t{0};  // NaN (no rounding defined; the cast would be UB)
+    const double s = std::clamp(u, -kClampPixels, kClampPixels) * static_cast<double>(kOne);
+    const auto t = static_cast<std::int64_t>(s);
+    const double rest = s - static_cast<double>(t);
+    return t + (rest >= 0.5 ? 1 : 0) - (rest <= -0.5 ? 1 : 0);
   };
   tbb::parallel_for(tbb::blocked_range<int>(0, mesh.n_vertices(), 4096), [&](const auto& range) {
     for (int v = range.begin(); v < range.end(); ++v) {
