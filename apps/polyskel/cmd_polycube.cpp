@@ -63,6 +63,7 @@ nlohmann::json parameters_json(const PolycubeArguments& a) {
           {"small_chart_max_faces", o.small_charts.max_faces},
           {"small_chart_max_area_fraction", o.small_charts.max_area_fraction},
           {"small_chart_max_feature_angle_deg", o.small_charts.max_feature_angle_deg},
+          {"small_chart_min_feature_crease_deg", o.small_charts.min_feature_crease_deg},
           {"polish_radius_in_edges", o.polish_radius_in_edges},
           {"turning_points_binary_sigma", o.hill_climbing.turning_points.binary_sigma},
           {"turning_points_coarse_fraction", o.hill_climbing.turning_points.coarse_fraction},

@@ -238,10 +238,12 @@ class Straightener {
   /// their neighbours, one at a time (smallest first), each kept only if the labelling stays
   /// valid with no more turning points and fewer charts, fewer of them small. Returns how
   /// many charts fewer the labelling has.
-  int remove_small_charts(Labeling& labels, size_t max_faces, double max_area, double max_feature_angle_rad) {
+  int remove_small_charts(Labeling& labels, size_t max_faces, double max_area, double max_feature_angle_rad,
+                          double min_feature_crease_rad) {
     const Eigen::VectorXd areas = geometry::face_areas(mesh_);
     normals_ = geometry::face_normals(mesh_);
     max_feature_angle_ = max_feature_angle_rad;
+    min_feature_crease_ = min_feature_crease_rad;
     LabelingState state(mesh_, adjacency_, labels, turning_points_, options_.remove_zero_length_edges);
     const int charts_before = state.analysis.n_charts();
     std::vector<char> tried(static_cast<size_t>(mesh_.n_faces()), 0);
@@ -354,10 +356,27 @@ class Straightener {
         aligned += areas(f) * std::acos(std::clamp(normals_.row(f).dot(direction.transpose()), -1.0, 1.0));
       }
       if (area >= max_area) continue;
-      if (area > 0.0 && aligned / area < max_feature_angle_) continue;  // a real face of the shape
+      if (area > 0.0 && aligned / area < max_feature_angle_ && boundary_crease(analysis, c) >= min_feature_crease_)
+        continue;  // a real face of the shape
       if (best < 0 || faces.size() < analysis.chart_faces[static_cast<size_t>(best)].size()) best = c;
     }
     return best;
+  }
+
+  /// Length-weighted mean angle (radians) between the normals of the two faces of chart c's
+  /// boundary edges: how sharp the crease around it is.
+  double boundary_crease(const ChartAnalysis& analysis, int c) const {
+    double weighted = 0.0, total = 0.0;
+    for (int b : analysis.chart_boundaries[static_cast<size_t>(c)])
+      for (int e : analysis.boundaries[static_cast<size_t>(b)].edges) {
+        const auto faces = adjacency_.edge_faces.row(e);
+        if (faces.size() != 2) continue;
+        const double length = (mesh_.vertex(adjacency_.edges(e, 1)) - mesh_.vertex(adjacency_.edges(e, 0))).norm();
+        const double cosine = std::clamp(normals_.row(faces[0]).dot(normals_.row(faces[1])), -1.0, 1.0);
+        weighted += length * std::acos(cosine);
+        total += length;
+      }
+    return total > 0.0 ? weighted / total : 0.0;
   }
 
   /// Labels of the charts that reach outside `region`: the charts wholly inside it (small
@@ -430,6 +449,7 @@ class Straightener {
   Eigen::MatrixX3d centroids_;
   Eigen::MatrixX3d normals_;        // remove_small_charts only
   double max_feature_angle_ = 0.0;  // remove_small_charts only
+  double min_feature_crease_ = 0.0;  // remove_small_charts only
 };
 
 }  // namespace
@@ -453,7 +473,8 @@ int remove_small_charts(const TriMesh& mesh, const geometry::MeshAdjacency& adja
   Straightener straightener(mesh, adjacency, problem, {}, turning_points, recut_options);
   const double max_area = options.max_area_fraction * geometry::face_areas(mesh).sum();
   return straightener.remove_small_charts(labels, options.max_faces, max_area,
-                                          options.max_feature_angle_deg * std::numbers::pi / 180.0);
+                                          options.max_feature_angle_deg * std::numbers::pi / 180.0,
+                                          options.min_feature_crease_deg * std::numbers::pi / 180.0);
 }
 
 int polish_boundaries(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency, const PolycubeEnergy& problem,

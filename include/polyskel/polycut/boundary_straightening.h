@@ -69,13 +69,17 @@ BoundaryStraighteningResult straighten_turning_points(const TriMesh& mesh,
 /// cannot resolve). A chart is small when it has fewer than `max_faces` faces AND covers
 /// less than `max_area_fraction` of the surface (so the few large triangles of a coarse CAD
 /// face never count as small) AND its faces do not face its label (a small step of a CAD
-/// part, within `max_feature_angle_deg`, is shape, not noise).
+/// part, within `max_feature_angle_deg` and bounded by creases, is shape, not noise).
 struct SmallChartOptions {
   size_t max_faces = 12;            ///< 0: keep every chart
   double max_area_fraction = 1e-3;
   /// A small chart whose faces are on average this close (degrees) to its label's direction
   /// is a real face of the shape (a step of a CAD part) and is kept.
   double max_feature_angle_deg = 20.0;
+  /// ... and only if its boundary is a crease: the length-weighted mean angle between the
+  /// normals across its boundary edges is at least this (a CAD step's edges are sharp; a
+  /// bump of an organic surface that happens to face an axis is not).
+  double min_feature_crease_deg = 30.0;
   /// Rings around the chart (mean edge lengths) re-cut, in order, and the factors on c there;
   /// a strong compactness would let a bumpy region fragment once the fidelity is weakened.
   std::vector<double> radii_in_edges = {2.0, 4.0, 8.0};
