@@ -51,6 +51,30 @@ void refine_labeling_on_tentative_polycube(PolycubeVolumeResult& result, TetMesh
 
 }  // namespace
 
+void build_polycube_hex_mesh(PolycubeVolumeResult& result, const PolycubeVolumeOptions& options,
+                             const ProgressCallback& progress) {
+  Timer timer;
+  report_progress(progress, "quantisation", 0.0);
+  result.quantized = quantize_polycube(result.polycube_tets, result.surface.F, result.labeling, result.planes, options.quantization);
+  result.times.emplace_back("quantisation", timer.seconds());
+  timer.reset();
+  report_progress(progress, "hex meshing", 0.0);
+  result.hex = build_hex_mesh(result.tets, result.quantized.V, result.surface.n_vertices(), options.hex_meshing);
+  result.times.emplace_back("hex meshing", timer.seconds());
+  timer.reset();
+  const HexBoundarySupport support{result.surface, result.labeling, result.chart_of_face, result.hex.grid_V};
+  result.hex_smoothing = smooth_hex_mesh(result.hex.hexes, result.hex.boundary_quads, support, options.hex_smoothing);
+  result.times.emplace_back("hex smoothing", timer.seconds());
+  timer.reset();
+  result.hex_scaled_jacobian = hex_scaled_jacobians(result.hex.hexes);
+  result.hex_quality = scaled_jacobian_stats(result.hex_scaled_jacobian);
+  result.hausdorff = hausdorff_distance(result.surface, result.hex.hexes.V, result.hex.boundary_quads);
+  result.hausdorff_rel = result.input_diagonal > 0.0 ? result.hausdorff.symmetric() / result.input_diagonal : 0.0;
+  result.times.emplace_back("hex metrics", timer.seconds());
+  result.has_hex = true;
+  report_progress(progress, "hex meshing", 1.0);
+}
+
 PolycubeVolumeResult run_polycube_volume(const TriMesh& input_surface, const Labeling& input_labeling,
                                          const PolycubeVolumeOptions& options, const ProgressCallback& progress) {
   options.validate();
@@ -119,28 +143,7 @@ PolycubeVolumeResult run_polycube_volume(const TriMesh& input_surface, const Lab
   result.normal_deviation_deformed_deg = positioned.normal_deviation_deformed_deg;
   result.normal_deviation_soft_deg = positioned.normal_deviation_soft_deg;
   result.distortion = map_distortion(surface, result.polycube.V);
-  if (!options.build_hex_mesh) return result;
-
-  timer.reset();
-  report_progress(progress, "quantisation", 0.0);
-  result.quantized = quantize_polycube(result.polycube_tets, surface.F, labeling, result.planes, options.quantization);
-  result.times.emplace_back("quantisation", timer.seconds());
-  timer.reset();
-  report_progress(progress, "hex meshing", 0.0);
-  result.hex = build_hex_mesh(result.tets, result.quantized.V, surface.n_vertices(), options.hex_meshing);
-  result.times.emplace_back("hex meshing", timer.seconds());
-  timer.reset();
-  const HexBoundarySupport support{surface, labeling, result.chart_of_face, result.hex.grid_V};
-  result.hex_smoothing = smooth_hex_mesh(result.hex.hexes, result.hex.boundary_quads, support, options.hex_smoothing);
-  result.times.emplace_back("hex smoothing", timer.seconds());
-  timer.reset();
-  result.hex_scaled_jacobian = hex_scaled_jacobians(result.hex.hexes);
-  result.hex_quality = scaled_jacobian_stats(result.hex_scaled_jacobian);
-  result.hausdorff = hausdorff_distance(surface, result.hex.hexes.V, result.hex.boundary_quads);
-  result.hausdorff_rel = diagonal > 0.0 ? result.hausdorff.symmetric() / diagonal : 0.0;
-  result.times.emplace_back("hex metrics", timer.seconds());
-  result.has_hex = true;
-  report_progress(progress, "hex meshing", 1.0);
+  if (options.build_hex_mesh) build_polycube_hex_mesh(result, options, progress);
   return result;
 }
 

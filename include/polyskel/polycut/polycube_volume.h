@@ -83,4 +83,11 @@ PolycubeVolumeResult run_polycube_volume(const TriMesh& surface, const Labeling&
                                          const PolycubeVolumeOptions& options = {},
                                          const ProgressCallback& progress = {});
 
+/// The hex stage alone (quantisation, hex mesh, smoothing, metrics) on a result of
+/// run_polycube_volume with build_hex_mesh = false (surface, labeling, tets, polycube_tets, planes,
+/// chart_of_face, input_diagonal): fills the hex fields and appends their stage times. Lets a
+/// stored map be re-meshed without recomputing it.
+void build_polycube_hex_mesh(PolycubeVolumeResult& result, const PolycubeVolumeOptions& options = {},
+                             const ProgressCallback& progress = {});
+
 }  // namespace polyskel::polycut

@@ -1,0 +1,5 @@
+# polycut_hex_stages: the hex stages (quantisation, hex mesh, smoothing, metrics) re-run on a stored
+# map; see hex_stages.cpp. hex_models.sh runs the whole pipeline.
+add_executable(polycut_hex_stages hex_stages.cpp)
+target_link_libraries(polycut_hex_stages PRIVATE polyskel::polycut polyskel::io fmt::fmt)
+polyskel_set_warnings(polycut_hex_stages)
