@@ -6,10 +6,13 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 #include "polycut/detail/chart_projection.h"
 #include "polycut/detail/foldover_free_map.h"
+#include "polycut/detail/triangle_bvh.h"
 #include "polyskel/core/error.h"
 #include "polyskel/core/log.h"
 #include "polyskel/polycut/hex_quality.h"
@@ -22,6 +25,8 @@ void HexSmoothingOptions::validate() const {
   if (slide_rounds < 1) throw InvalidInputError("HexSmoothingOptions.slide_rounds must be >= 1");
   if (!(slide_reach >= 0.0)) throw InvalidInputError("HexSmoothingOptions.slide_reach must be >= 0");
   if (worst_hex_sweeps < 0) throw InvalidInputError("HexSmoothingOptions.worst_hex_sweeps must be >= 0");
+  if (!(worst_hex_reach >= 0.0)) throw InvalidInputError("HexSmoothingOptions.worst_hex_reach must be >= 0");
+  if (!(fidelity_tolerance >= 0.0)) throw InvalidInputError("HexSmoothingOptions.fidelity_tolerance must be >= 0");
 }
 
 namespace {
@@ -98,17 +103,22 @@ struct Slider {
   double reach = 0.0;          ///< how far from `origin` it may go
 };
 
-/// Length of the shortest hex edge at each vertex.
-std::vector<double> shortest_hex_edges(const HexMesh& hexes) {
-  std::vector<double> shortest(static_cast<size_t>(hexes.V.rows()), std::numeric_limits<double>::infinity());
+/// Per vertex, the length of its shortest hex edge, or the mean length of its hex edges.
+std::vector<double> hex_edge_lengths(const HexMesh& hexes, bool mean) {
+  const auto n = static_cast<size_t>(hexes.V.rows());
+  std::vector<double> length(n, mean ? 0.0 : std::numeric_limits<double>::infinity());
+  std::vector<int> count(n, 0);
   for (int h = 0; h < hexes.H.rows(); ++h)
     for (int c = 0; c < 8; ++c)
-      for (int n : kCornerNeighbours[static_cast<size_t>(c)]) {
-        const double length = (hexes.V.row(hexes.H(h, n)) - hexes.V.row(hexes.H(h, c))).norm();
-        double& s = shortest[static_cast<size_t>(hexes.H(h, c))];
-        s = std::min(s, length);
+      for (int k : kCornerNeighbours[static_cast<size_t>(c)]) {
+        const double l = (hexes.V.row(hexes.H(h, k)) - hexes.V.row(hexes.H(h, c))).norm();
+        const auto v = static_cast<size_t>(hexes.H(h, c));
+        length[v] = mean ? length[v] + l : std::min(length[v], l);
+        ++count[v];
       }
-  return shortest;
+  if (mean)
+    for (size_t v = 0; v < n; ++v) length[v] /= std::max(count[v], 1);
+  return length;
 }
 
 /// Label (0..5 = +X, -X, +Y, -Y, +Z, -Z) of an outward boundary quad from its PolyCube normal.
@@ -129,7 +139,7 @@ int quad_label(const Eigen::MatrixX3d& grid_V, const QuadMatrix& quads, Eigen::I
 std::vector<Slider> boundary_sliders(const HexMesh& hexes, const QuadMatrix& quads, const HexBoundarySupport& support,
                                      const detail::ChartProjection& projection, const std::vector<char>& in_region,
                                      double tolerance, const HexSmoothingOptions& options) {
-  const std::vector<double> shortest_edge = shortest_hex_edges(hexes);
+  const std::vector<double> shortest_edge = hex_edge_lengths(hexes, false);
   const double cos_feature = std::cos(options.feature_angle_deg * 3.14159265358979323846 / 180.0);
   std::vector<int> label_mask(static_cast<size_t>(hexes.V.rows()), 0);
   for (Eigen::Index q = 0; q < quads.rows(); ++q) {
@@ -232,14 +242,108 @@ std::pair<std::vector<int>, std::vector<int>> vertex_hexes(const HexMesh& hexes)
   return {offsets, items};
 }
 
+/// How far the hex boundary around one vertex is from the input, both ways: samples of the
+/// vertex's boundary quads (edge midpoints, centre, quarter points) to the input surface, and the
+/// input points (vertices, triangle centroids) nearest to these quads to the quads. The moves of
+/// the worst-hex search keep it within max(its value before the move, `tolerance`), so the
+/// boundary may slide further for the shape of its hexes without cutting the input's tips.
+class LocalFidelity {
+ public:
+  LocalFidelity(const HexMesh& hexes, const QuadMatrix& quads, const TriMesh& surface,
+                const detail::ChartProjection& projection)
+      : quads_(quads), projection_(projection) {
+    std::vector<int> count(static_cast<size_t>(hexes.V.rows()) + 1, 0);
+    for (Eigen::Index k = 0; k < quads.size(); ++k) ++count[static_cast<size_t>(quads.data()[k]) + 1];
+    for (size_t v = 1; v < count.size(); ++v) count[v] += count[v - 1];
+    quad_offsets_ = count;
+    quad_items_.resize(static_cast<size_t>(count.back()));
+    for (Eigen::Index q = 0; q < quads.rows(); ++q)
+      for (int c = 0; c < 4; ++c) quad_items_[static_cast<size_t>(count[static_cast<size_t>(quads(q, c))]++)] = static_cast<int>(q);
+    Eigen::MatrixX3i triangles(2 * quads.rows(), 3);
+    for (Eigen::Index q = 0; q < quads.rows(); ++q) {
+      triangles.row(2 * q) << quads(q, 0), quads(q, 1), quads(q, 2);
+      triangles.row(2 * q + 1) << quads(q, 0), quads(q, 2), quads(q, 3);
+    }
+    const detail::TriangleBvh boundary(hexes.V, triangles);
+    points_of_quad_.resize(static_cast<size_t>(quads.rows()));
+    auto own = [&](const Vec3& p) {
+      const int face = boundary.closest(p).face;
+      if (face >= 0) points_of_quad_[static_cast<size_t>(face / 2)].push_back(p);
+    };
+    for (int v = 0; v < surface.n_vertices(); ++v) own(surface.vertex(v));
+    for (int f = 0; f < surface.n_faces(); ++f)
+      own((surface.vertex(surface.F(f, 0)) + surface.vertex(surface.F(f, 1)) + surface.vertex(surface.F(f, 2))) / 3.0);
+  }
+
+  /// Input points farther than `tolerance` from the quad they are nearest to, with that quad,
+  /// farthest first.
+  [[nodiscard]] std::vector<std::pair<Vec3, int>> far_points(const Eigen::MatrixX3d& V, double tolerance) const {
+    std::vector<std::tuple<double, int, Vec3>> far;
+    for (size_t q = 0; q < points_of_quad_.size(); ++q)
+      for (const Vec3& p : points_of_quad_[q]) {
+        const auto i = static_cast<Eigen::Index>(q);
+        const Vec3 a = V.row(quads_(i, 0)).transpose(), b = V.row(quads_(i, 1)).transpose(),
+                   c = V.row(quads_(i, 2)).transpose(), d = V.row(quads_(i, 3)).transpose();
+        const double distance = std::min((detail::closest_point_on_triangle(p, a, b, c) - p).norm(),
+                                         (detail::closest_point_on_triangle(p, a, c, d) - p).norm());
+        if (distance > tolerance) far.emplace_back(-distance, static_cast<int>(q), p);
+      }
+    std::sort(far.begin(), far.end(), [](const auto& x, const auto& y) {
+      return std::get<0>(x) < std::get<0>(y) || (std::get<0>(x) == std::get<0>(y) && std::get<1>(x) < std::get<1>(y));
+    });
+    std::vector<std::pair<Vec3, int>> result;
+    for (const auto& [distance, q, p] : far) result.emplace_back(p, q);
+    return result;
+  }
+
+  [[nodiscard]] bool on_boundary(int v) const { return quad_offsets_[static_cast<size_t>(v) + 1] > quad_offsets_[static_cast<size_t>(v)]; }
+
+  [[nodiscard]] double deviation(const Eigen::MatrixX3d& V, int v) const {
+    double worst = 0.0;
+    const int first = quad_offsets_[static_cast<size_t>(v)], last = quad_offsets_[static_cast<size_t>(v) + 1];
+    for (int k = first; k < last; ++k) {
+      const int q = quad_items_[static_cast<size_t>(k)];
+      std::array<Vec3, 4> c;
+      for (int i = 0; i < 4; ++i) c[static_cast<size_t>(i)] = V.row(quads_(q, i)).transpose();
+      const Vec3 centre = (c[0] + c[1] + c[2] + c[3]) / 4.0;
+      for (size_t i = 0; i < 4; ++i) {
+        worst = std::max(worst, projection_.project((c[i] + c[(i + 1) % 4]) / 2.0, -1).distance);
+        worst = std::max(worst, projection_.project((c[i] + centre) / 2.0, -1).distance);
+      }
+      worst = std::max(worst, projection_.project(centre, -1).distance);
+    }
+    for (int k = first; k < last; ++k)
+      for (const Vec3& p : points_of_quad_[static_cast<size_t>(quad_items_[static_cast<size_t>(k)])]) {
+        double nearest = std::numeric_limits<double>::infinity();
+        for (int j = first; j < last && nearest > worst; ++j) {
+          const int q = quad_items_[static_cast<size_t>(j)];
+          for (const auto& t : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
+            const Vec3 x = detail::closest_point_on_triangle(p, V.row(quads_(q, t[0])).transpose(),
+                                                             V.row(quads_(q, t[1])).transpose(), V.row(quads_(q, t[2])).transpose());
+            nearest = std::min(nearest, (x - p).norm());
+          }
+        }
+        worst = std::max(worst, nearest);
+      }
+    return worst;
+  }
+
+ private:
+  const QuadMatrix& quads_;
+  const detail::ChartProjection& projection_;
+  std::vector<int> quad_offsets_, quad_items_;
+  std::vector<std::vector<Vec3>> points_of_quad_;
+};
+
 /// Greedy local search on the corners of the hexes below `threshold`, worst first: each vertex
 /// moves along its allowed directions (frame rows with a nonzero mask; sliders are projected back)
-/// by halving fractions of its shortest edge whenever that raises the smallest scaled Jacobian of
+/// by halving fractions of its mean edge length whenever that raises the smallest scaled Jacobian of
 /// its hexes. The energy smoothing lowers a sum, which leaves single poor hexes; this raises the
 /// minimum directly (a pattern search on max-min quality, as in Knupp's untangling practice).
 int raise_worst_hexes(HexMesh& hexes, const std::vector<Eigen::Matrix3d>& frames,
                       const Eigen::Matrix<char, Eigen::Dynamic, 3>& local_mask, const std::vector<Slider>& sliders,
-                      const detail::ChartProjection* projection, const HexSmoothingOptions& options) {
+                      const detail::ChartProjection* projection, const LocalFidelity* fidelity, double tolerance,
+                      const HexSmoothingOptions& options) {
   const auto [offsets, items] = vertex_hexes(hexes);
   std::vector<int> slider_of(static_cast<size_t>(hexes.V.rows()), -1);
   for (size_t k = 0; k < sliders.size(); ++k) slider_of[static_cast<size_t>(sliders[k].vertex)] = static_cast<int>(k);
@@ -251,7 +355,9 @@ int raise_worst_hexes(HexMesh& hexes, const std::vector<Eigen::Matrix3d>& frames
   };
   int n_moves = 0;
   for (int sweep = 0; sweep < options.worst_hex_sweeps; ++sweep) {
-    const std::vector<double> shortest_edge = shortest_hex_edges(hexes);
+    // Steps in the mean edge length at the vertex: where the map squeezes the hexes (a convex
+    // PolyCube corner on a thin part), the shortest edge is a small fraction of the others.
+    const std::vector<double> mean_edge = hex_edge_lengths(hexes, true);
     const Eigen::VectorXd quality = hex_scaled_jacobians(hexes);
     std::vector<int> poor;
     for (int h = 0; h < hexes.H.rows(); ++h)
@@ -265,7 +371,9 @@ int raise_worst_hexes(HexMesh& hexes, const std::vector<Eigen::Matrix3d>& frames
         if (seen[static_cast<size_t>(v)] || !local_mask.row(v).any()) continue;
         seen[static_cast<size_t>(v)] = 1;
         double current = local_min(v);
-        const double edge = shortest_edge[static_cast<size_t>(v)];
+        const double edge = mean_edge[static_cast<size_t>(v)];
+        const bool guarded = fidelity != nullptr && fidelity->on_boundary(v);
+        const double allowed = guarded ? std::max(tolerance, fidelity->deviation(hexes.V, v)) : 0.0;
         for (double fraction = 0.2; fraction > 0.01; fraction *= 0.5)
           for (int j = 0; j < 3; ++j) {
             if (!local_mask(v, j)) continue;
@@ -276,7 +384,7 @@ int raise_worst_hexes(HexMesh& hexes, const std::vector<Eigen::Matrix3d>& frames
               if (s >= 0) p = slide_to(*projection, sliders[static_cast<size_t>(s)], p);
               hexes.V.row(v) = p.transpose();
               const double trial = local_min(v);
-              if (trial > current + 1e-12) {
+              if (trial > current + 1e-12 && (!guarded || fidelity->deviation(hexes.V, v) <= allowed)) {
                 current = trial;
                 ++sweep_moves;
               } else {
@@ -287,6 +395,56 @@ int raise_worst_hexes(HexMesh& hexes, const std::vector<Eigen::Matrix3d>& frames
       }
     n_moves += sweep_moves;
     if (sweep_moves == 0) break;
+  }
+  return n_moves;
+}
+
+/// Where an input point is farther than `tolerance` from the hex boundary (a tip or a crease
+/// inside a chart cut by a quad), the sliders of its nearest quad, nearest first, move towards it
+/// (all the way, half, a quarter; within their reach) when that brings the boundary around them
+/// closer to the input and keeps the scaled Jacobian of their hexes at least
+/// min(what it was, max(worst_hex_threshold, the mesh minimum)): the minimum never drops.
+int reduce_boundary_deviation(HexMesh& hexes, const QuadMatrix& quads, const std::vector<Slider>& sliders,
+                              const detail::ChartProjection& projection, const LocalFidelity& fidelity,
+                              double tolerance, const HexSmoothingOptions& options) {
+  const auto [offsets, items] = vertex_hexes(hexes);
+  std::vector<int> slider_of(static_cast<size_t>(hexes.V.rows()), -1);
+  for (size_t k = 0; k < sliders.size(); ++k) slider_of[static_cast<size_t>(sliders[k].vertex)] = static_cast<int>(k);
+  auto local_min = [&](int v) {
+    double worst = 1.0;
+    for (int k = offsets[static_cast<size_t>(v)]; k < offsets[static_cast<size_t>(v) + 1]; ++k)
+      worst = std::min(worst, hex_scaled_jacobian(hexes.V, hexes.H, items[static_cast<size_t>(k)]));
+    return worst;
+  };
+  const double keep = std::max(options.worst_hex_threshold, hex_scaled_jacobians(hexes).minCoeff());
+  int n_moves = 0;
+  for (const auto& [p, q] : fidelity.far_points(hexes.V, tolerance)) {
+    std::array<int, 4> corners{};
+    for (int c = 0; c < 4; ++c) corners[static_cast<size_t>(c)] = quads(q, c);
+    std::stable_sort(corners.begin(), corners.end(), [&](int a, int b) {
+      return (hexes.V.row(a).transpose() - p).squaredNorm() < (hexes.V.row(b).transpose() - p).squaredNorm();
+    });
+    for (int v : corners) {
+      const int s = slider_of[static_cast<size_t>(v)];
+      if (s < 0) continue;
+      const double before = fidelity.deviation(hexes.V, v);
+      const double floor = std::min(local_min(v), keep);
+      const Eigen::RowVector3d start = hexes.V.row(v);
+      bool moved = false;
+      for (double t : {1.0, 0.5, 0.25}) {
+        const Vec3 target = start.transpose() + t * (p - start.transpose());
+        hexes.V.row(v) = slide_to(projection, sliders[static_cast<size_t>(s)], target).transpose();
+        if (fidelity.deviation(hexes.V, v) < before && local_min(v) >= floor) {
+          moved = true;
+          break;
+        }
+        hexes.V.row(v) = start;
+      }
+      if (moved) {
+        ++n_moves;
+        break;
+      }
+    }
   }
   return n_moves;
 }
@@ -322,48 +480,85 @@ HexSmoothingStats smooth(HexMesh& hexes, const QuadMatrix& boundary_quads, const
     }
     stats.n_sliding_vertices = static_cast<int>(sliders.size());
   }
-  if (stats.n_free_vertices + stats.n_sliding_vertices == 0) return stats;
-  const std::vector<detail::MapSimplex<3>> simplices = corner_simplices(hexes, moving);
-
-  // Tethers: at a displacement of `reach`, about the energy of one ideal hex (8 corner tets of
-  // weight size^3 / 6 and energy ~3), so the sliders move for poor hexes, not for small gains.
-  const double reference_hex_volume = 6.0 * simplices.front().weight;
-  std::vector<detail::Tether> tethers;
-  for (const Slider& s : sliders)
-    if (s.reach > 0.0) tethers.push_back({s.vertex, s.origin, 4.0 * reference_hex_volume / (s.reach * s.reach)});
+  // Every boundary vertex, for the fidelity pass (reach measured from where the map put them).
+  std::vector<Slider> all_sliders;
+  const std::vector<double> initial_mean_edge = hex_edge_lengths(hexes, true);
+  const bool fidelity_pass = projection && options.fidelity_tolerance > 0.0;
+  if (fidelity_pass) {
+    const double tolerance = 1e-9 * (hexes.V.colwise().maxCoeff() - hexes.V.colwise().minCoeff()).norm();
+    all_sliders = boundary_sliders(hexes, boundary_quads, *support, *projection,
+                                   std::vector<char>(static_cast<size_t>(hexes.V.rows()), 1), tolerance, options);
+    for (Slider& slider : all_sliders)
+      slider.reach = std::max(slider.reach, options.worst_hex_reach * initial_mean_edge[static_cast<size_t>(slider.vertex)]);
+  }
   MeshState best = initial;
-  Eigen::MatrixX3d V = hexes.V;
-  std::vector<Eigen::Matrix3d> frames(static_cast<size_t>(V.rows()), Eigen::Matrix3d::Identity());
-  const int rounds = sliders.empty() ? 1 : options.slide_rounds;
-  for (int round = 0; round < rounds; ++round) {
-    if (projection) update_frames(*projection, sliders, V, frames);
-    const detail::FoldoverFreeStats result =
-        detail::optimise_foldover_free_in_frames(simplices, frames, local_mask, tethers, V, options.energy);
-    logger().debug("hex smoothing round {}: {} free and {} sliding vertices, inverted corners {} -> {}, {} outer iterations",
-                   round, stats.n_free_vertices, stats.n_sliding_vertices, result.n_inverted_before,
-                   result.n_inverted_after, result.n_outer_iterations);
-    // Back onto the input: the tangent moves leave the curved surface by second-order amounts.
-    // Unclamped: snapping to the reach here would invert what the optimisation just untangled.
+  std::vector<Eigen::Matrix3d> frames(static_cast<size_t>(hexes.V.rows()), Eigen::Matrix3d::Identity());
+  const bool smoothing = stats.n_free_vertices + stats.n_sliding_vertices > 0;
+  if (!smoothing && !fidelity_pass) return stats;
+  if (smoothing) {
+    const std::vector<detail::MapSimplex<3>> simplices = corner_simplices(hexes, moving);
+
+    // Tethers: at a displacement of `reach`, about the energy of one ideal hex (8 corner tets of
+    // weight size^3 / 6 and energy ~3), so the sliders move for poor hexes, not for small gains.
+    const double reference_hex_volume = 6.0 * simplices.front().weight;
+    std::vector<detail::Tether> tethers;
     for (const Slider& s : sliders)
-      V.row(s.vertex) = projection->project(V.row(s.vertex).transpose(), s.chart, s.second_chart).point.transpose();
-    MeshState state = measure(hexes, V);
-    // A round that does not improve ends the rounds: where inverted corners cannot be untangled
-    // each further round would run to the stall criterion again.
-    if (!state.better_than(best)) break;
-    best = std::move(state);
+      if (s.reach > 0.0) tethers.push_back({s.vertex, s.origin, 4.0 * reference_hex_volume / (s.reach * s.reach)});
+    Eigen::MatrixX3d V = hexes.V;
+    const int rounds = sliders.empty() ? 1 : options.slide_rounds;
+    for (int round = 0; round < rounds; ++round) {
+      if (projection) update_frames(*projection, sliders, V, frames);
+      const detail::FoldoverFreeStats result =
+          detail::optimise_foldover_free_in_frames(simplices, frames, local_mask, tethers, V, options.energy);
+      logger().debug("hex smoothing round {}: {} free and {} sliding vertices, inverted corners {} -> {}, {} outer iterations",
+                     round, stats.n_free_vertices, stats.n_sliding_vertices, result.n_inverted_before,
+                     result.n_inverted_after, result.n_outer_iterations);
+      // Back onto the input: the tangent moves leave the curved surface by second-order amounts.
+      // Unclamped: snapping to the reach here would invert what the optimisation just untangled.
+      for (const Slider& s : sliders)
+        V.row(s.vertex) = projection->project(V.row(s.vertex).transpose(), s.chart, s.second_chart).point.transpose();
+      MeshState state = measure(hexes, V);
+      // A round that does not improve ends the rounds: where inverted corners cannot be untangled
+      // each further round would run to the stall criterion again.
+      if (!state.better_than(best)) break;
+      best = std::move(state);
+    }
   }
   hexes.V = best.V;  // never worse than the input: `best` starts there
-  if (options.worst_hex_sweeps > 0) {
+  // With the input at hand the sliders may go further in the passes below (worst_hex_reach), as
+  // long as the hex boundary around them stays as close to the input as before or within the
+  // tolerance.
+  std::unique_ptr<LocalFidelity> fidelity;
+  double tolerance = 0.0;
+  if (fidelity_pass) {
+    fidelity = std::make_unique<LocalFidelity>(hexes, boundary_quads, support->surface, *projection);
+    tolerance = options.fidelity_tolerance * (support->surface.V.colwise().maxCoeff() - support->surface.V.colwise().minCoeff()).norm();
+    for (Slider& slider : sliders)
+      slider.reach = std::max(slider.reach, options.worst_hex_reach * initial_mean_edge[static_cast<size_t>(slider.vertex)]);
+  }
+  if (smoothing && options.worst_hex_sweeps > 0) {
     if (projection) update_frames(*projection, sliders, hexes.V, frames);  // at the final positions
     // Each move raises the smallest scaled Jacobian of the vertex's hexes, so the mesh minimum
     // never drops; kept unless it inverts more corners (possible only around inverted hexes).
-    stats.n_worst_hex_moves = raise_worst_hexes(hexes, frames, local_mask, sliders, projection.get(), options);
+    stats.n_worst_hex_moves =
+        raise_worst_hexes(hexes, frames, local_mask, sliders, projection.get(), fidelity.get(), tolerance, options);
     logger().debug("hex smoothing: {} moves raising the worst hexes", stats.n_worst_hex_moves);
     MeshState raised = measure(hexes, hexes.V);
     if (best.better_than(raised)) {
       hexes.V = best.V;
     } else {
       best = std::move(raised);
+    }
+  }
+  if (fidelity) {
+    stats.n_fidelity_moves =
+        reduce_boundary_deviation(hexes, boundary_quads, all_sliders, *projection, *fidelity, tolerance, options);
+    logger().debug("hex smoothing: {} moves bringing the hex boundary closer to the input", stats.n_fidelity_moves);
+    MeshState moved = measure(hexes, hexes.V);
+    if (best.better_than(moved)) {
+      hexes.V = best.V;
+    } else {
+      best = std::move(moved);
     }
   }
   stats.n_inverted_corners_before = initial.n_inverted_corners;

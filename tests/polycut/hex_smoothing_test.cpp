@@ -170,3 +170,47 @@ TEST(HexSmoothing, sliding_is_deterministic_and_can_be_turned_off) {
 
 }  // namespace
 }  // namespace polyskel::polycut
+
+namespace polyskel::polycut {
+namespace {
+
+/// Fidelity pass: the box of [0, 4]^3 with a bump of height 0.25 on its top side (inside the +Z
+/// chart, between hex vertices): the flat hex quad under it cuts it off; a boundary vertex moves
+/// towards its apex, the hex boundary gets closer to the input and every vertex stays on it.
+TEST(HexSmoothing, boundary_moves_towards_a_tip_the_quads_cut) {
+  constexpr int n = 4;
+  auto [mesh, quads] = hex_grid(n);
+  const Eigen::MatrixX3d grid = mesh.V;
+  BoxSupport box = box_support(n);
+  int apex = -1;
+  for (int v = 0; v < box.surface.n_vertices(); ++v)
+    if ((box.surface.V.row(v) - Eigen::RowVector3d(1.5, 1.5, 4.0)).norm() < 1e-12) apex = v;
+  ASSERT_GE(apex, 0);
+  box.surface.V(apex, 2) += 0.25;  // labels and charts stay those of the box
+  // One poor hex elsewhere (an interior vertex pushed, no smoothing to fix it): the pass may
+  // then lower other hexes to the worst-hex threshold, not below.
+  mesh.V.row((1 * 5 + 3) * 5 + 3) << 2.7, 2.7, 1.3;
+  HexSmoothingOptions options;
+  options.quality_threshold = 0.0;  // no energy smoothing: the fidelity pass alone
+  options.worst_hex_sweeps = 0;
+  const HexBoundarySupport support{box.surface, box.labels, box.charts, grid};
+  const HexMesh before = mesh;
+  const HexSmoothingStats stats = smooth_hex_mesh(mesh, quads, support, options);
+  EXPECT_GT(stats.n_fidelity_moves, 0);
+  const double before_distance = hausdorff_distance(box.surface, before.V, quads).symmetric();
+  const double after_distance = hausdorff_distance(box.surface, mesh.V, quads).symmetric();
+  EXPECT_LT(after_distance, before_distance);
+  const ScaledJacobianStats quality_before = scaled_jacobian_stats(hex_scaled_jacobians(before));
+  const ScaledJacobianStats quality_after = scaled_jacobian_stats(hex_scaled_jacobians(mesh));
+  EXPECT_GE(quality_after.min, quality_before.min);
+  EXPECT_EQ(quality_after.n_inverted, 0);
+  const HausdorffDistance on_input = hausdorff_distance(box.surface, mesh.V, quads);
+  EXPECT_LE(on_input.boundary_vertices_to_surface, 1e-9);
+  HexMesh off = before;
+  options.fidelity_tolerance = 0.0;  // off: nothing moves
+  smooth_hex_mesh(off, quads, support, options);
+  EXPECT_TRUE(off.V == before.V);
+}
+
+}  // namespace
+}  // namespace polyskel::polycut

@@ -50,6 +50,12 @@ struct HexSmoothingOptions {
   /// `worst_hex_threshold` (each vertex along its allowed directions; 0 sweeps: off).
   int worst_hex_sweeps = 20;
   double worst_hex_threshold = 0.4;
+  /// In that search (with the input given), a sliding vertex may go this fraction of its mean
+  /// hex edge length from where the map put it, provided its boundary quads stay within
+  /// max(their distance to the input before the move, `fidelity_tolerance` x the input's bounding
+  /// box diagonal), both ways (0: the search keeps `slide_reach` and no such check).
+  double worst_hex_reach = 1.0;
+  double fidelity_tolerance = 0.005;
   /// @throws InvalidInputError naming the field.
   void validate() const;
 };
@@ -70,6 +76,7 @@ struct HexSmoothingStats {
   int n_free_vertices = 0;     ///< interior vertices that move
   int n_sliding_vertices = 0;  ///< boundary vertices that slide on the input
   int n_worst_hex_moves = 0;   ///< accepted moves of the worst-hex search
+  int n_fidelity_moves = 0;    ///< accepted moves bringing the hex boundary closer to the input
 };
 
 /// Moves the vertices of `hexes` that are on no quad of `boundary_quads`, near poor hexes; the
