@@ -25,14 +25,19 @@ from polycube_check import load_mesh  # noqa: E402
 FACES = [(0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7)]
 
 
-def boundary_triangles(H):
+def boundary_quads(H):
+    """Faces used by one hex, as the hex orders them (outward)."""
     count, first = Counter(), {}
     for f in FACES:
         for q in H[:, f]:
             key = tuple(sorted(q))
             count[key] += 1
             first[key] = q
-    quads = np.array([first[k] for k, c in count.items() if c == 1])
+    return np.array([first[k] for k, c in count.items() if c == 1])
+
+
+def boundary_triangles(H):
+    quads = boundary_quads(H)
     return np.vstack([quads[:, [0, 1, 2]], quads[:, [0, 2, 3]]])
 
 

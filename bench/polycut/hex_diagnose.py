@@ -17,23 +17,13 @@ import numpy as np
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, here)
-from hausdorff_check import boundary_triangles, samples, distance, FACES  # noqa: E402
+from hausdorff_check import boundary_quads, samples, distance  # noqa: E402
 from hex_quality import read_medit, scaled_jacobian  # noqa: E402
 from polycube_check import load_mesh  # noqa: E402
 from scipy.spatial import cKDTree  # noqa: E402
 
 KIND = {1: "convex corner", 2: "convex edge", 3: "concave corner (3)", 4: "face", 5: "concave corner (5)",
         6: "concave edge", 7: "concave corner (7)", 8: "interior"}
-
-
-def boundary_quads(H):
-    count, first = Counter(), {}
-    for f in FACES:
-        for q in H[:, f]:
-            key = tuple(sorted(q))
-            count[key] += 1
-            first[key] = q
-    return np.array([first[k] for k, c in count.items() if c == 1])
 
 
 def main():

@@ -242,6 +242,23 @@ std::pair<std::vector<int>, std::vector<int>> vertex_hexes(const HexMesh& hexes)
   return {offsets, items};
 }
 
+/// For the one-vertex moves: the hexes of each vertex (the smallest scaled Jacobian among them is
+/// what a move must raise or keep) and the slider of each vertex (-1: none).
+struct VertexMoves {
+  VertexMoves(const HexMesh& hexes, const std::vector<Slider>& sliders)
+      : slider_of(static_cast<size_t>(hexes.V.rows()), -1) {
+    std::tie(offsets, items) = vertex_hexes(hexes);
+    for (size_t k = 0; k < sliders.size(); ++k) slider_of[static_cast<size_t>(sliders[k].vertex)] = static_cast<int>(k);
+  }
+  [[nodiscard]] double local_min(const HexMesh& hexes, int v) const {
+    double worst = 1.0;
+    for (int k = offsets[static_cast<size_t>(v)]; k < offsets[static_cast<size_t>(v) + 1]; ++k)
+      worst = std::min(worst, hex_scaled_jacobian(hexes.V, hexes.H, items[static_cast<size_t>(k)]));
+    return worst;
+  }
+  std::vector<int> offsets, items, slider_of;
+};
+
 /// How far the hex boundary around one vertex is from the input, both ways: samples of the
 /// vertex's boundary quads (edge midpoints, centre, quarter points) to the input surface, and the
 /// input points (vertices, triangle centroids) nearest to these quads to the quads. The moves of
@@ -344,15 +361,9 @@ int raise_worst_hexes(HexMesh& hexes, const std::vector<Eigen::Matrix3d>& frames
                       const Eigen::Matrix<char, Eigen::Dynamic, 3>& local_mask, const std::vector<Slider>& sliders,
                       const detail::ChartProjection* projection, const LocalFidelity* fidelity, double tolerance,
                       const HexSmoothingOptions& options) {
-  const auto [offsets, items] = vertex_hexes(hexes);
-  std::vector<int> slider_of(static_cast<size_t>(hexes.V.rows()), -1);
-  for (size_t k = 0; k < sliders.size(); ++k) slider_of[static_cast<size_t>(sliders[k].vertex)] = static_cast<int>(k);
-  auto local_min = [&](int v) {
-    double worst = 1.0;
-    for (int k = offsets[static_cast<size_t>(v)]; k < offsets[static_cast<size_t>(v) + 1]; ++k)
-      worst = std::min(worst, hex_scaled_jacobian(hexes.V, hexes.H, items[static_cast<size_t>(k)]));
-    return worst;
-  };
+  const VertexMoves moves(hexes, sliders);
+  auto local_min = [&](int v) { return moves.local_min(hexes, v); };
+  const std::vector<int>& slider_of = moves.slider_of;
   int n_moves = 0;
   for (int sweep = 0; sweep < options.worst_hex_sweeps; ++sweep) {
     // Steps in the mean edge length at the vertex: where the map squeezes the hexes (a convex
@@ -407,15 +418,9 @@ int raise_worst_hexes(HexMesh& hexes, const std::vector<Eigen::Matrix3d>& frames
 int reduce_boundary_deviation(HexMesh& hexes, const QuadMatrix& quads, const std::vector<Slider>& sliders,
                               const detail::ChartProjection& projection, const LocalFidelity& fidelity,
                               double tolerance, const HexSmoothingOptions& options) {
-  const auto [offsets, items] = vertex_hexes(hexes);
-  std::vector<int> slider_of(static_cast<size_t>(hexes.V.rows()), -1);
-  for (size_t k = 0; k < sliders.size(); ++k) slider_of[static_cast<size_t>(sliders[k].vertex)] = static_cast<int>(k);
-  auto local_min = [&](int v) {
-    double worst = 1.0;
-    for (int k = offsets[static_cast<size_t>(v)]; k < offsets[static_cast<size_t>(v) + 1]; ++k)
-      worst = std::min(worst, hex_scaled_jacobian(hexes.V, hexes.H, items[static_cast<size_t>(k)]));
-    return worst;
-  };
+  const VertexMoves moves(hexes, sliders);
+  auto local_min = [&](int v) { return moves.local_min(hexes, v); };
+  const std::vector<int>& slider_of = moves.slider_of;
   const double keep = std::max(options.worst_hex_threshold, hex_scaled_jacobians(hexes).minCoeff());
   int n_moves = 0;
   for (const auto& [p, q] : fidelity.far_points(hexes.V, tolerance)) {
