@@ -3,8 +3,9 @@
 # hex checker. Usage: bench/polycut/hex_models.sh POLYSKEL OUTDIR [MODEL...]
 # MODEL: paths, PATH@C for compactness C (thesis: bimba 4, armadillo 4.5, others 3); default:
 # bundled spot plus the issue-3 models of ../shared/data when present.
-# Prints one table row per model: stage seconds, hexes, map flips, SJ min/mean (ours and the
-# checker's), Hausdorff, distortion.
+# Prints one table row per model: wall and CPU (user + sys) seconds of the whole run, stage
+# seconds (wall), hexes, map flips, SJ min/mean (ours and the checker's), Hausdorff, distortion.
+# On a shared machine the wall times are inflated by the load; the CPU time much less.
 set -euo pipefail
 polyskel=${1:?polyskel binary}; out=${2:?output folder}; shift 2
 here=$(cd "$(dirname "$0")/../.." && pwd)
@@ -20,25 +21,27 @@ if [ ${#models[@]} -eq 0 ]; then
 fi
 checker="$shared/../tools/hex_quality.py"
 mkdir -p "$out"
-echo "| model | c | triangles | tets | hexes | wall s | labelling / tets / positioning / map / quantisation / hex / smoothing s | map flips (embedding -> final) | inverted tets | SJ min / mean (ours) | SJ min / mean (checker) | inverted hexes | Hausdorff % diag (ours) | checker surface->hex % | angle / area / stretch |"
-echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+echo "| model | c | triangles | tets | hexes | wall s | CPU s | labelling / tets / positioning / map / quantisation / hex / smoothing s | map flips (embedding -> final) | inverted tets | SJ min / mean (ours) | SJ min / mean (checker) | inverted hexes | Hausdorff % diag (ours) | checker surface->hex % | angle / area / stretch |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for spec in "${models[@]}"; do
   mesh=${spec%@*}; c=3; [ "$spec" != "$mesh" ] && c=${spec##*@}
   name=$(basename "${mesh%.*}")
   dir="$out/$name"
   start=$(date +%s.%N)
-  if ! "$polyskel" -q polycube "$mesh" -o "$dir" -c "$c" --stage hex > "$out/$name.log" 2>&1; then
+  if ! /usr/bin/time -f "%U %S" -o "$out/$name.cpu" "$polyskel" -q polycube "$mesh" -o "$dir" -c "$c" --stage hex \
+       > "$out/$name.log" 2>&1; then
     echo "| $name | failed: $(tail -1 "$out/$name.log") |"; continue
   fi
   wall=$(echo "$(date +%s.%N) - $start" | bc)
+  cpu=$(awk '{ print $1 + $2 }' "$out/$name.cpu")
   check="{}"
   surface=$mesh; [ -f "$dir/surface.obj" ] && surface="$dir/surface.obj"
   if [ -f "$checker" ] && [ -f "$dir/hex.mesh" ]; then
     check=$(/usr/bin/python3 "$checker" "$dir/hex.mesh" --mesh "$surface" || echo "{}")
   fi
-  /usr/bin/python3 - "$dir/report.json" "$check" "$name" "$wall" "$c" <<'PY'
+  /usr/bin/python3 - "$dir/report.json" "$check" "$name" "$wall" "$c" "$cpu" <<'PY'
 import json, sys
-r = json.load(open(sys.argv[1])); c = json.loads(sys.argv[2]); name = sys.argv[3]; wall = float(sys.argv[4]); comp = sys.argv[5]
+r = json.load(open(sys.argv[1])); c = json.loads(sys.argv[2]); name = sys.argv[3]; wall = float(sys.argv[4]); comp = sys.argv[5]; cpu = float(sys.argv[6])
 p, h, s = r.get("polycube", {}), r.get("hex", {}), r["seconds"]
 if not h:
     print(f"| {name} | {comp} | {r['triangles']} | no hex: {r['status']} |"); sys.exit()
@@ -48,7 +51,7 @@ volume_stages = ("tet meshing", "positioning", "surface map", "quantisation", "h
 labelling = s["total"] - sum(s.get(k, 0.0) for k in volume_stages)  # labelling, refinement, output
 stages = " / ".join(f"{x:.1f}" for x in [labelling] + [s.get(k, 0.0) for k in
                     ("tet meshing", "positioning", "surface map", "quantisation", "hex meshing", "hex smoothing")])
-print(f"| {name} | {comp} | {r['triangles']} | {p['tets']} | {h['hexes']} | {wall:.1f} | {stages} | "
+print(f"| {name} | {comp} | {r['triangles']} | {p['tets']} | {h['hexes']} | {wall:.1f} | {cpu:.1f} | {stages} | "
       f"{p.get('flipped_triangles_before_improvement', '-')} -> {p['flipped_triangles']} | {p['inverted_tets']} | "
       f"{h['scaled_jacobian_min']:.3f} / {h['scaled_jacobian_mean']:.3f} | {cm} | {h['inverted_hexes']} | "
       f"{100 * h['hausdorff_rel']:.2f} | {cs} | {p['angle_distortion']:.3f} / {p['area_distortion']:.3f} / {p['stretch']:.3f} |")

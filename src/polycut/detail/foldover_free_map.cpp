@@ -44,6 +44,9 @@ class MapEnergy {
   MapEnergy(const std::vector<MapSimplex<D>>& simplices, const Eigen::Matrix<char, Eigen::Dynamic, 3>& free_mask,
             Eigen::MatrixX3d& X, double theta)
       : simplices_(simplices), X_(X), theta_(theta), index_(Eigen::MatrixX3i::Constant(X.rows(), 3, -1)) {
+    positions_.resize(3 * static_cast<size_t>(X.rows()));
+    for (Eigen::Index v = 0; v < X.rows(); ++v)
+      for (int a = 0; a < 3; ++a) positions_[3 * static_cast<size_t>(v) + static_cast<size_t>(a)] = X(v, a);
     for (Eigen::Index v = 0; v < X.rows(); ++v)
       for (int a = 0; a < 3; ++a)
         if (free_mask(v, a) != 0) {
@@ -78,7 +81,11 @@ class MapEnergy {
     return x;
   }
   void set(const Eigen::VectorXd& x) {
-    for (int i = 0; i < n_free(); ++i) X_(entries_[static_cast<size_t>(i)].first, entries_[static_cast<size_t>(i)].second) = x(i);
+    for (int i = 0; i < n_free(); ++i) {
+      const auto [v, a] = entries_[static_cast<size_t>(i)];
+      X_(v, a) = x(i);
+      positions_[3 * static_cast<size_t>(v) + static_cast<size_t>(a)] = x(i);
+    }
   }
 
   /// Determinants of every simplex's Jacobian at the current X.
@@ -119,12 +126,14 @@ class MapEnergy {
  private:
   [[nodiscard]] Matrix jacobian(const MapSimplex<D>& simplex) const {
     Matrix E;
-    const int v0 = simplex.vertices[0];
-    for (int k = 0; k < D; ++k)
+    const double* x0 = &positions_[3 * static_cast<size_t>(simplex.vertices[0])];
+    for (int k = 0; k < D; ++k) {
+      const double* xk = &positions_[3 * static_cast<size_t>(simplex.vertices[static_cast<size_t>(k + 1)])];
       for (int r = 0; r < D; ++r) {
-        const int axis = simplex.axes[static_cast<size_t>(r)];
-        E(r, k) = X_(simplex.vertices[static_cast<size_t>(k + 1)], axis) - X_(v0, axis);
+        const auto axis = static_cast<size_t>(simplex.axes[static_cast<size_t>(r)]);
+        E(r, k) = xk[axis] - x0[axis];
       }
+    }
     return E * simplex.reference_inverse;
   }
 
@@ -151,6 +160,9 @@ class MapEnergy {
 
   const std::vector<MapSimplex<D>>& simplices_;
   Eigen::MatrixX3d& X_;
+  // X_ row by row (x, y, z of a vertex adjacent): the simplices read their corners from here, one
+  // cache line per corner instead of three.
+  std::vector<double> positions_;
   double theta_;
   Eigen::MatrixX3i index_;
   std::vector<std::pair<int, int>> entries_;
@@ -162,13 +174,18 @@ class MapEnergy {
   int n_evaluations_ = 0;
 };
 
-/// L-BFGS (two-loop recursion) with a backtracking Armijo line search; `step0` is the length of
-/// the first step (no curvature information yet).
+/// L-BFGS (two-loop recursion) with a backtracking Armijo line search from x, where the energy
+/// is f and its gradient g; `step0` is the length of the first step (no curvature information yet).
 template <class Energy>
-double minimise_lbfgs(Energy& energy, Eigen::VectorXd& x, double eps, int max_iterations, int memory, double step0) {
-  Eigen::VectorXd g;
-  double f = energy.evaluate(x, eps, &g);
-  std::deque<std::pair<Eigen::VectorXd, Eigen::VectorXd>> history;  // (s, y)
+double minimise_lbfgs(Energy& energy, Eigen::VectorXd& x, double f, Eigen::VectorXd g, double eps, int max_iterations,
+                      int memory, double step0) {
+  // (s, y) pairs with y.s and y.y, computed once when the pair is stored (each iteration reads
+  // them for every pair).
+  struct Pair {
+    Eigen::VectorXd s, y;
+    double ys = 0.0, yy = 0.0;
+  };
+  std::deque<Pair> history;
   Eigen::VectorXd g_new, x_new;
   for (int iteration = 0; iteration < max_iterations; ++iteration) {
     const double g_norm = g.norm();
@@ -176,19 +193,18 @@ double minimise_lbfgs(Energy& energy, Eigen::VectorXd& x, double eps, int max_it
     Eigen::VectorXd d = -g;
     std::vector<double> alpha(history.size());
     for (size_t i = history.size(); i-- > 0;) {
-      const auto& [s, y] = history[i];
-      alpha[i] = s.dot(d) / y.dot(s);
-      d -= alpha[i] * y;
+      const Pair& p = history[i];
+      alpha[i] = p.s.dot(d) / p.ys;
+      d -= alpha[i] * p.y;
     }
     if (!history.empty()) {
-      const auto& [s, y] = history.back();
-      d *= s.dot(y) / y.squaredNorm();
+      d *= history.back().ys / history.back().yy;
     } else {
       d *= step0 / g_norm;
     }
     for (size_t i = 0; i < history.size(); ++i) {
-      const auto& [s, y] = history[i];
-      d += s * (alpha[i] - y.dot(d) / y.dot(s));
+      const Pair& p = history[i];
+      d += p.s * (alpha[i] - p.y.dot(d) / p.ys);
     }
     double slope = g.dot(d);
     if (!(slope < 0.0)) {
@@ -211,8 +227,10 @@ double minimise_lbfgs(Energy& energy, Eigen::VectorXd& x, double eps, int max_it
       break;
     }
     Eigen::VectorXd s = x_new - x, y = g_new - g;
-    if (s.dot(y) > 1e-16 * s.norm() * y.norm()) {
-      history.emplace_back(std::move(s), std::move(y));
+    const double ys = y.dot(s);  // = s.y exactly (the same products, summed in the same order)
+    if (ys > 1e-16 * s.norm() * y.norm()) {
+      const double yy = y.squaredNorm();
+      history.push_back({std::move(s), std::move(y), ys, yy});
       if (static_cast<int>(history.size()) > memory) history.pop_front();
     }
     const double change = f - f_new;
@@ -368,10 +386,13 @@ FoldoverFreeStats minimise_foldover_free(Energy& energy, const std::vector<MapSi
   mean_edge /= static_cast<double>(movable.size());
   const double step0 = 1e-2 * mean_edge;
   double eps = std::sqrt(1e-12 + 0.04 * std::pow(std::min(min_det, 0.0), 2));
-  double previous = energy.evaluate(x, eps, nullptr);
+  // The energy at the start of each eps is also where its L-BFGS starts: one evaluation, with gradient.
+  Eigen::VectorXd gradient;
+  double previous = energy.evaluate(x, eps, &gradient);
   int untangled_iterations = 0, fewest_inverted = stats.n_inverted_before, stalled = 0;
   for (; stats.n_outer_iterations < options.max_outer_iterations; ++stats.n_outer_iterations) {
-    const double e = minimise_lbfgs(energy, x, eps, options.max_lbfgs_iterations, options.lbfgs_memory, step0);
+    const double e = minimise_lbfgs(energy, x, previous, std::move(gradient), eps, options.max_lbfgs_iterations,
+                                    options.lbfgs_memory, step0);
     min_det = energy.min_det();
     const int n_inverted = energy.n_inverted_at_last_determinants();
     if (n_inverted < fewest_inverted) {
@@ -390,7 +411,7 @@ FoldoverFreeStats minimise_foldover_free(Energy& energy, const std::vector<MapSi
       if (std::abs(previous - e) <= options.relative_tolerance * e || untangled_iterations > options.max_untangled_iterations)
         break;
     }
-    previous = energy.evaluate(x, eps, nullptr);
+    previous = energy.evaluate(x, eps, &gradient);
   }
   energy.set(x);
   stats.n_inverted_after = energy.n_inverted();
