@@ -96,29 +96,50 @@ cholmod_sparse cholmod_view(SparseMatrix& lower) {
 
 }  // namespace
 
-void SpdSolver::factorize(const SparseMatrix& A, const char* what, const SpdSolver* same_pattern) {
-  const Timer timer;
+namespace {
+
+/// The lower triangle of A, compressed (the CHOLMOD view points into it).
+SparseMatrix lower_triangle(const SparseMatrix& A) {
   SparseMatrix lower = A.triangularView<Eigen::Lower>();
   lower.makeCompressed();
-  cholmod_sparse view = cholmod_view(lower);
+  return lower;
+}
+
+}  // namespace
+
+/// Makes impl.factor a symbolic analysis of `lower`'s pattern: kept when it already is, else
+/// copied from `same_pattern` when that is one, else computed. Returns whether one was reused.
+bool SpdSolver::prepare_analysis(SparseMatrix& lower, const char* what, const SpdSolver* same_pattern) {
   Impl& impl = *impl_;
+  cholmod_sparse view = cholmod_view(lower);
   const std::vector<int> outer(lower.outerIndexPtr(), lower.outerIndexPtr() + lower.outerSize() + 1);
   const std::vector<int> inner(lower.innerIndexPtr(), lower.innerIndexPtr() + lower.nonZeros());
+  if (impl.factor && impl.outer == outer && impl.inner == inner) return true;  // refactorise with it
   bool analysed = false;
-  if (impl.factor && impl.outer == outer && impl.inner == inner) {
-    analysed = true;  // refactorise with the existing symbolic analysis
-  } else {
-    if (impl.factor) cholmod_free_factor(&impl.factor, &impl.common);
-    const Impl* source = same_pattern ? same_pattern->impl_.get() : nullptr;
-    if (source && source->factor && source->outer == outer && source->inner == inner) {
-      impl.factor = cholmod_copy_factor(source->factor, &impl.common);
-      analysed = impl.factor != nullptr;
-    }
-    if (!analysed) impl.factor = cholmod_analyze(&view, &impl.common);
-    if (!impl.factor) throw SolverError(fmt::format("sparse Cholesky analysis failed ({})", what));
-    impl.outer = outer;
-    impl.inner = inner;
+  if (impl.factor) cholmod_free_factor(&impl.factor, &impl.common);
+  const Impl* source = same_pattern ? same_pattern->impl_.get() : nullptr;
+  if (source && source->factor && source->outer == outer && source->inner == inner) {
+    impl.factor = cholmod_copy_factor(source->factor, &impl.common);
+    analysed = impl.factor != nullptr;
   }
+  if (!analysed) impl.factor = cholmod_analyze(&view, &impl.common);
+  if (!impl.factor) throw SolverError(fmt::format("sparse Cholesky analysis failed ({})", what));
+  impl.outer = outer;
+  impl.inner = inner;
+  return analysed;
+}
+
+void SpdSolver::analyse(const SparseMatrix& A, const char* what) {
+  SparseMatrix lower = lower_triangle(A);
+  (void)prepare_analysis(lower, what, nullptr);
+}
+
+void SpdSolver::factorize(const SparseMatrix& A, const char* what, const SpdSolver* same_pattern) {
+  const Timer timer;
+  SparseMatrix lower = lower_triangle(A);
+  cholmod_sparse view = cholmod_view(lower);
+  Impl& impl = *impl_;
+  const bool analysed = prepare_analysis(lower, what, same_pattern);
   const int ok = cholmod_factorize(&view, impl.factor, &impl.common);
   logger().debug("factorised {} ({} x {}, {} nonzeros{}) in {:.3f} s", what, A.rows(), A.cols(), A.nonZeros(),
                  analysed ? ", symbolic analysis reused" : "", timer.seconds());
@@ -295,11 +316,18 @@ Eigen::MatrixX3d DeformationEngine::solve_soft_planar(const Eigen::MatrixX3d& U,
   auto it = soft_solvers_.find(weight);
   if (it == soft_solvers_.end()) {
     std::array<SpdSolver, 3> solvers;
-    // Chart edges are tet edges: all three systems (and Eq. 2.4's) share one sparsity pattern.
-    for (int axis = 0; axis < 3; ++axis)
-      solvers[static_cast<size_t>(axis)].factorize(
-          pinned(laplacian_ + weight * chart_laplacian_[static_cast<size_t>(axis)], 0), "Eq. 2.4 + soft planarity",
-          axis > 0 ? &solvers[static_cast<size_t>(axis - 1)] : (has_free_solver_ ? &free_solver_ : nullptr));
+    // Chart edges are tet edges: all three systems (and Eq. 2.4's) share one sparsity pattern, so
+    // one symbolic analysis (Eq. 2.4's, else the first axis') serves all, and the numeric
+    // factorisations, independent, run in parallel (each the same computation whatever the thread).
+    auto system = [&](int axis) { return pinned(laplacian_ + weight * chart_laplacian_[static_cast<size_t>(axis)], 0); };
+    const SpdSolver* analysed = has_free_solver_ ? &free_solver_ : nullptr;
+    if (analysed == nullptr) {
+      solvers[0].factorize(system(0), "Eq. 2.4 + soft planarity");
+      analysed = &solvers[0];
+    }
+    tbb::parallel_for(analysed == &solvers[0] ? 1 : 0, 3, [&](int axis) {
+      solvers[static_cast<size_t>(axis)].factorize(system(axis), "Eq. 2.4 + soft planarity", analysed);
+    });
     it = soft_solvers_.emplace(weight, std::move(solvers)).first;
   }
   Eigen::MatrixX3d b = edge_rhs(U, R);
@@ -313,6 +341,7 @@ Eigen::MatrixX3d DeformationEngine::solve_soft_planar(const Eigen::MatrixX3d& U,
 
 void DeformationEngine::build_hard_systems() {
   const auto n_surface = static_cast<int>(charts_.vertex_plane.rows());
+  std::array<SparseMatrix, 3> hard_systems;
   for (int axis = 0; axis < 3; ++axis) {
     Eigen::VectorXi& variable = hard_variable_[static_cast<size_t>(axis)];
     variable = Eigen::VectorXi::Constant(n_vertices_, -1);
@@ -332,10 +361,14 @@ void DeformationEngine::build_hard_systems() {
     SparseMatrix& P = hard_P_[static_cast<size_t>(axis)];
     P.resize(n_vertices_, n_variables);
     P.setFromTriplets(triplets.begin(), triplets.end());
-    const SparseMatrix PtLP = SparseMatrix(P.transpose()) * laplacian_ * P;
-    hard_solvers_[static_cast<size_t>(axis)].factorize(pinned(PtLP, variable(0)), "Eq. 2.4 + hard planarity");
+    hard_systems[static_cast<size_t>(axis)] = pinned(SparseMatrix(P.transpose()) * laplacian_ * P, variable(0));
+    hard_solvers_[static_cast<size_t>(axis)].analyse(hard_systems[static_cast<size_t>(axis)], "Eq. 2.4 + hard planarity");
     hard_n_free_[static_cast<size_t>(axis)] = n_free;
   }
+  // Three patterns, three analyses (serial, above); the numeric factorisations in parallel.
+  tbb::parallel_for(0, 3, [&](int axis) {
+    hard_solvers_[static_cast<size_t>(axis)].factorize(hard_systems[static_cast<size_t>(axis)], "Eq. 2.4 + hard planarity");
+  });
   has_hard_ = true;
 }
 

@@ -36,9 +36,13 @@ class SpdSolver {
   SpdSolver& operator=(SpdSolver&&) noexcept;
   /// @throws SolverError naming `what` when A is not numerically positive definite.
   void factorize(const Eigen::SparseMatrix<double>& A, const char* what, const SpdSolver* same_pattern = nullptr);
+  /// The symbolic analysis of A alone (a later factorize of A's pattern reuses it). The analysis
+  /// may call METIS, whose random generator is global: analyse serially, factorise in parallel.
+  void analyse(const Eigen::SparseMatrix<double>& A, const char* what);
   [[nodiscard]] Eigen::MatrixXd solve(const Eigen::MatrixXd& B) const;
 
  private:
+  bool prepare_analysis(Eigen::SparseMatrix<double>& lower, const char* what, const SpdSolver* same_pattern);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
