@@ -308,8 +308,9 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
   command->add_flag("!--no-hex-sliding", a->volume.hex_smoothing.slide_boundary,
                     "keep the hex boundary vertices where the map puts them (no sliding on the input)");
   command->add_flag("!--no-refine", a->options.refine_when_needed, "never refine a mesh too coarse to label");
-  command->add_flag("!--no-boundary-refinement", a->volume.boundary_refinement.enabled,
-                    "keep the labelling's boundaries as they are (no Eq. 2.5 re-cut on the tentative PolyCube)");
+  command->add_flag("--boundary-refinement,!--no-boundary-refinement", a->volume.boundary_refinement.enabled,
+                    "re-cut the boundaries on the tentative PolyCube before positioning it (§2.4.3, Eq. 2.5; off by "
+                    "default, see docs/polycut_volume.md)");
   command->add_flag("--json", a->as_json, "print the report as JSON on stdout");
   command->add_flag("--png", a->png, "also write labeling.png (and polycube.png, hex.png) into the output folder");
   command->add_flag("--glb", a->glb, "also write labeling.glb (and polycube.glb, hex.glb) into the output folder");

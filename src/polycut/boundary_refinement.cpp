@@ -493,7 +493,6 @@ BoundaryRefinementResult refine_boundaries(const TriMesh& surface, const Eigen::
                             std::to_string(surface.n_vertices()) + " vertices");
   if (labels.size() != surface.n_faces())
     throw InvalidInputError("boundary refinement: one label per triangle needed");
-  if (!options.enabled) return {};
   // Labels and the left/right of boundaries refer to outward normals.
   TriMesh oriented = surface;
   if (geometry::signed_volume(surface) < 0.0) oriented.F.col(1).swap(oriented.F.col(2));

@@ -10,10 +10,14 @@
 namespace polyskel::polycut {
 namespace {
 
-TEST(PolycubeVolume, l_block_pipeline_gives_an_exact_polycube_and_a_valid_map) {
+class LBlockPipeline : public ::testing::TestWithParam<bool> {};
+
+TEST_P(LBlockPipeline, gives_an_exact_polycube_and_a_valid_map) {
   const test::VolumeTestShape shape = test::volume_test_shapes()[1];
   const Labeling labeling = test::closest_axis_labeling(shape.mesh);
-  const PolycubeVolumeResult result = run_polycube_volume(shape.mesh, labeling);
+  PolycubeVolumeOptions options;
+  options.boundary_refinement.enabled = GetParam();
+  const PolycubeVolumeResult result = run_polycube_volume(shape.mesh, labeling, options);
   EXPECT_EQ(result.n_charts, 8);   // an L-block has 8 faces
   EXPECT_EQ(result.n_corners, 12); // and 12 corners
   EXPECT_EQ(result.n_polycube_edges, 18);
@@ -26,9 +30,14 @@ TEST(PolycubeVolume, l_block_pipeline_gives_an_exact_polycube_and_a_valid_map) {
   EXPECT_TRUE((result.surface.V.topRows(shape.mesh.n_vertices()).array() == shape.mesh.V.array()).all());
   EXPECT_EQ(result.surface.n_faces(), shape.mesh.n_faces() + 2 * result.n_split_chords);
   EXPECT_EQ(result.polycube_tets.T, result.tets.T);
-  // tets, boundary refinement, positioning, map, quantisation, hexes, smoothing, hex metrics
-  EXPECT_EQ(result.times.size(), 8u);
+  // tets, [boundary refinement,] positioning, map, quantisation, hexes, smoothing, hex metrics
+  EXPECT_EQ(result.times.size(), GetParam() ? 8u : 7u);
+  // The L-block's labelling is already aligned: the refinement keeps it.
+  EXPECT_EQ(result.boundary_refinement.faces_relabelled, 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(PolycubeVolume, LBlockPipeline, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "with_boundary_refinement" : "without_boundary_refinement"; });
 
 TEST(PolycubeVolume, chord_splitting_leaves_every_chart_triangle_a_free_vertex) {
   // A cube of 12 triangles: each face's diagonal joins two corners, so each face is split once.

@@ -37,7 +37,11 @@
 namespace polyskel::polycut {
 
 struct BoundaryRefinementOptions {
-  bool enabled = true;
+  /// Whether run_polycube_volume refines (refine_boundaries itself always does). Off by
+  /// default: measured on main (session 6, docs/polycut_volume.md) it lowers the map's
+  /// distortion a little on the bunny (and its worst hex 0.070 -> 0.072) but costs the rocker
+  /// arm's worst hex 0.399 -> 0.312 and its Hausdorff 0.93 -> 1.03%.
+  bool enabled = false;
   double compactness = 3.0;              ///< c of Eq. 2.1, as in the labelling
   double fidelity_sigma = 0.2;           ///< sigma_F of Eq. 2.2, on the deformed normals
   double alignment_sigma = 0.25;         ///< sigma_A of Eq. 2.5 (not given: Eq. 2.3's value)
