@@ -8,13 +8,13 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
-#include <queue>
 
 #include "polyskel/core/error.h"
 #include "polyskel/core/log.h"
 #include "polyskel/geometry/mesh_adjacency.h"
 #include "polyskel/geometry/mesh_measures.h"
 #include "polyskel/polycut/chart_analysis.h"
+#include "polyskel/polycut/labeling_constraints.h"
 #include "polyskel/polycut/labeling_defects.h"
 
 namespace polyskel::polycut {
@@ -182,7 +182,8 @@ class BoundaryRefiner {
         deformed_(deformed),
         adjacency_(adjacency),
         options_(options),
-        energy_(deformed, adjacency, options) {}
+        energy_(deformed, adjacency, options),
+        deformed_centroids_(geometry::face_centroids(deformed)) {}
 
   BoundaryRefinementResult run(Labeling& labels) {
     BoundaryRefinementResult result;
@@ -431,31 +432,9 @@ class BoundaryRefiner {
   /// Faces of `charts` reached from `corner` through edge-adjacent faces whose deformed
   /// centroid lies within `radius` of it.
   std::vector<int> faces_near(int corner, double radius, const std::vector<int>& charts) const {
-    const Vec3 centre = deformed_.vertex(corner);
-    auto centroid = [&](int f) -> Vec3 {
-      return (deformed_.vertex(deformed_.F(f, 0)) + deformed_.vertex(deformed_.F(f, 1)) + deformed_.vertex(deformed_.F(f, 2))) / 3.0;
-    };
-    auto accepted = [&](int f) {
-      return std::find(charts.begin(), charts.end(), analysis_.chart_of_face(f)) != charts.end() &&
-             (centroid(f) - centre).norm() <= radius;
-    };
-    std::vector<char> seen(static_cast<size_t>(surface_.n_faces()), 0);
-    std::vector<int> result;
-    std::queue<int> queue;
-    for (int f : adjacency_.vertex_faces.row(corner))
-      if (accepted(f)) seen[static_cast<size_t>(f)] = 1, queue.push(f), result.push_back(f);
-    while (!queue.empty()) {
-      const int f = queue.front();
-      queue.pop();
-      for (int k = 0; k < 3; ++k) {
-        const int g = adjacency_.face_faces(f, k);
-        if (g < 0 || seen[static_cast<size_t>(g)] || !accepted(g)) continue;
-        seen[static_cast<size_t>(g)] = 1;
-        queue.push(g);
-        result.push_back(g);
-      }
-    }
-    return result;
+    return faces_within_radius(adjacency_, deformed_.V, deformed_centroids_, {corner}, radius, [&](int f) {
+      return std::find(charts.begin(), charts.end(), analysis_.chart_of_face(f)) != charts.end();
+    });
   }
 
   /// Length-weighted mean angle between the deformed boundary edges and their axis.
@@ -479,6 +458,7 @@ class BoundaryRefiner {
   const geometry::MeshAdjacency& adjacency_;
   const BoundaryRefinementOptions& options_;
   RefinementEnergy energy_;
+  Eigen::MatrixX3d deformed_centroids_;
   ChartAnalysis analysis_;
   int n_defects_ = 0;
 };

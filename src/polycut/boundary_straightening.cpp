@@ -8,7 +8,6 @@
 #include <memory>
 #include <numbers>
 #include <optional>
-#include <queue>
 #include <utility>
 
 #include <fmt/ranges.h>
@@ -28,13 +27,12 @@ namespace {
 struct LabelingState {
   ChartAnalysis analysis;
   LabelingDefects defects;
-  int n_defects = 0;
 
   LabelingState(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency, const Labeling& labels,
                 const TurningPointOptions& options, bool zero_length_edges_are_defects)
       : analysis(analyze_charts(mesh, adjacency, labels)),
-        defects(find_labeling_defects(mesh, analysis, options, zero_length_edges_are_defects)),
-        n_defects(defects.total()) {}
+        defects(find_labeling_defects(mesh, analysis, options, zero_length_edges_are_defects)) {}
+  [[nodiscard]] int n_defects() const { return defects.total(); }
   /// Is `candidate` better? Validity never lost, at most `new_charts_allowed` charts
   /// created (small charts may be absorbed by their neighbours), fewer defects.
   /// Has `candidate` no more turning points and no more zero-length edges? (Each on its own:
@@ -46,7 +44,7 @@ struct LabelingState {
   [[nodiscard]] bool improved_by(const LabelingState& candidate, int new_charts_allowed = 0) const {
     if (analysis.valid() && !candidate.analysis.valid()) return false;
     if (candidate.analysis.n_charts() > analysis.n_charts() + new_charts_allowed) return false;
-    return candidate.n_defects < n_defects;
+    return candidate.n_defects() < n_defects();
   }
   /// Charts with fewer than `faces` faces.
   [[nodiscard]] int charts_smaller_than(size_t faces) const {
@@ -72,8 +70,8 @@ class Straightener {
   BoundaryStraighteningResult run(Labeling& labels) {
     BoundaryStraighteningResult result;
     LabelingState state(mesh_, adjacency_, labels, turning_points_, options_.remove_zero_length_edges);
-    result.defects_before = state.n_defects;
-    for (int pass = 0; pass < options_.max_passes && state.n_defects > 0; ++pass) {
+    result.defects_before = state.n_defects();
+    for (int pass = 0; pass < options_.max_passes && state.n_defects() > 0; ++pass) {
       bool any = false;
       // Boundaries are re-read after every kept move: indices change with the analysis.
       for (size_t b = 0; b < state.analysis.boundaries.size(); ++b) {
@@ -82,7 +80,7 @@ class Straightener {
       }
       if (!any) break;
     }
-    result.defects_after = state.n_defects;
+    result.defects_after = state.n_defects();
     return result;
   }
 
@@ -132,7 +130,7 @@ class Straightener {
         logger().trace("straightening: boundary {} move {} radius {} factor {} region {}: charts {} -> {}, valid {}, "
                        "defects {} -> {}, small charts {} -> {}", b, static_cast<int>(trials[i].move),
                        trials[i].radius, trials[i].factor, trials[i].region->size(), state.analysis.n_charts(),
-                       next.analysis.n_charts(), next.analysis.valid(), state.n_defects, next.n_defects,
+                       next.analysis.n_charts(), next.analysis.valid(), state.n_defects(), next.n_defects(),
                        state.charts_smaller_than(options_.min_new_chart_faces),
                        next.charts_smaller_than(options_.min_new_chart_faces));
         if (state.improved_by(next)) {
@@ -254,7 +252,7 @@ class Straightener {
       for (int f : faces) tried[static_cast<size_t>(f)] = 1;
       const size_t n_faces = faces.size();
       dissolve_chart(labels, state, chart, [&](Labeling& candidate, LabelingState& next) {
-        if (next.analysis.valid() && state.n_defects == 0 && next.n_defects > 0 &&
+        if (next.analysis.valid() && state.n_defects() == 0 && next.n_defects() > 0 &&
             next.analysis.n_charts() < state.analysis.n_charts()) {
           // The neighbours closed over the chart with a bend: straighten it out (only on a
           // monotone labelling, where the new turning points are the only ones).
@@ -264,7 +262,7 @@ class Straightener {
         logger().trace("small charts: chart {} ({} faces): charts {} -> {}, small {} -> {}, valid {}, "
                        "defects {} -> {}", chart, n_faces, state.analysis.n_charts(), next.analysis.n_charts(),
                        state.charts_smaller_than(max_faces), next.charts_smaller_than(max_faces),
-                       next.analysis.valid(), state.n_defects, next.n_defects);
+                       next.analysis.valid(), state.n_defects(), next.n_defects());
         return next.analysis.valid() && state.no_new_defects_in(next) &&
                next.analysis.n_charts() < state.analysis.n_charts() &&
                next.charts_smaller_than(max_faces) < state.charts_smaller_than(max_faces);
@@ -396,28 +394,7 @@ class Straightener {
   /// that `in_move` accepts (so the other side of a thin part is never included).
   template <class Accept>
   std::vector<int> region_near(const std::vector<int>& turning, double radius, const Accept& in_move) const {
-    std::vector<char> in(static_cast<size_t>(mesh_.n_faces()), 0);
-    std::vector<int> region;
-    for (int v : turning) {
-      const Vec3 centre = mesh_.vertex(v);
-      std::queue<int> queue;
-      for (int f : adjacency_.vertex_faces.row(v))
-        if (in_move(f) && !in[static_cast<size_t>(f)]) in[static_cast<size_t>(f)] = 1, queue.push(f), region.push_back(f);
-      while (!queue.empty()) {
-        const int f = queue.front();
-        queue.pop();
-        for (int k = 0; k < 3; ++k) {
-          const int g = adjacency_.face_faces(f, k);
-          if (g < 0 || in[static_cast<size_t>(g)] || !in_move(g)) continue;
-          if ((centroids_.row(g).transpose() - centre).norm() > radius) continue;
-          in[static_cast<size_t>(g)] = 1;
-          queue.push(g);
-          region.push_back(g);
-        }
-      }
-    }
-    std::sort(region.begin(), region.end());
-    return region;
+    return faces_within_radius(adjacency_, mesh_.V, centroids_, turning, radius, in_move);
   }
 
   /// The graph cut of Eq. 2.1 on `region` among `label_set` (less `barred(f)` per face), with c

@@ -230,6 +230,17 @@ MeshState measure(const HexMesh& topology, const Eigen::MatrixX3d& V) {
   return {V, count_inverted_corners(mesh, V), hex_scaled_jacobians(mesh).minCoeff()};
 }
 
+/// After a pass: keeps the hexes' new positions if they beat `best` (which then takes them),
+/// otherwise puts `best` back.
+void keep_the_better(HexMesh& hexes, MeshState& best) {
+  MeshState now = measure(hexes, hexes.V);
+  if (best.better_than(now)) {
+    hexes.V = best.V;
+  } else {
+    best = std::move(now);
+  }
+}
+
 /// Hexes of each vertex (compressed rows).
 std::pair<std::vector<int>, std::vector<int>> vertex_hexes(const HexMesh& hexes) {
   std::vector<int> offsets(static_cast<size_t>(hexes.V.rows()) + 1, 0), items;
@@ -548,23 +559,13 @@ HexSmoothingStats smooth(HexMesh& hexes, const QuadMatrix& boundary_quads, const
     stats.n_worst_hex_moves =
         raise_worst_hexes(hexes, frames, local_mask, sliders, projection.get(), fidelity.get(), tolerance, options);
     logger().debug("hex smoothing: {} moves raising the worst hexes", stats.n_worst_hex_moves);
-    MeshState raised = measure(hexes, hexes.V);
-    if (best.better_than(raised)) {
-      hexes.V = best.V;
-    } else {
-      best = std::move(raised);
-    }
+    keep_the_better(hexes, best);
   }
   if (fidelity) {
     stats.n_fidelity_moves =
         reduce_boundary_deviation(hexes, boundary_quads, all_sliders, *projection, *fidelity, tolerance, options);
     logger().debug("hex smoothing: {} moves bringing the hex boundary closer to the input", stats.n_fidelity_moves);
-    MeshState moved = measure(hexes, hexes.V);
-    if (best.better_than(moved)) {
-      hexes.V = best.V;
-    } else {
-      best = std::move(moved);
-    }
+    keep_the_better(hexes, best);
   }
   stats.n_inverted_corners_before = initial.n_inverted_corners;
   stats.n_inverted_corners_after = best.n_inverted_corners;

@@ -32,10 +32,10 @@ struct Branch {
   Eigen::Matrix<double, Eigen::Dynamic, 6> bias;
   ChartAnalysis analysis;
   LabelingDefects defects;  ///< turning points and zero-length PolyCube edges
-  int n_defects = 0;
   int n_charts = 0;
   bool valid = false;
-  [[nodiscard]] bool solved() const { return valid && n_defects == 0; }
+  [[nodiscard]] int n_defects() const { return defects.total(); }
+  [[nodiscard]] bool solved() const { return valid && n_defects() == 0; }
 };
 
 class HillClimber {
@@ -79,7 +79,7 @@ class HillClimber {
     result.used_restart = restart;
     int best_defects = std::numeric_limits<int>::max();
     int last_progress = 0;
-    const int initial_defects = branches[0].n_defects;
+    const int initial_defects = branches[0].n_defects();
     int solved = find_solved(branches);
     while (solved < 0) {
       if (result.iterations >= options_.max_iterations) {
@@ -97,7 +97,7 @@ class HillClimber {
       const int newly_frozen = restart ? restart_on_event(branches, result) : freeze_good_charts(branches);
       result.n_frozen_charts += newly_frozen;
       int min_defects = std::numeric_limits<int>::max();
-      for (const auto& branch : branches) min_defects = std::min(min_defects, branch.n_defects);
+      for (const auto& branch : branches) min_defects = std::min(min_defects, branch.n_defects());
       if (newly_frozen > 0 || min_defects < best_defects) {
         last_progress = result.iterations;
         best_defects = std::min(best_defects, min_defects);
@@ -130,9 +130,9 @@ class HillClimber {
       }
       solved = find_solved(branches);
       logger().debug("hill climbing {}: {:.2f}s, frozen {}, defects per branch {} {} {} {} {} {}",
-                     result.iterations, timer.seconds(), result.n_frozen_charts, branches[0].n_defects,
-                     branches[1].n_defects, branches[2].n_defects, branches[3].n_defects,
-                     branches[4].n_defects, branches[5].n_defects);
+                     result.iterations, timer.seconds(), result.n_frozen_charts, branches[0].n_defects(),
+                     branches[1].n_defects(), branches[2].n_defects(), branches[3].n_defects(),
+                     branches[4].n_defects(), branches[5].n_defects());
       if (initial_defects > 0)
         report_progress(progress, "hill climbing",
                         std::max(static_cast<double>(result.iterations) / options_.max_iterations,
@@ -158,14 +158,13 @@ class HillClimber {
     branch.analysis = analyze_charts(mesh_, adjacency_, branch.labels);
     branch.defects = find_labeling_defects(mesh_, branch.analysis, options_.turning_points,
                                            options_.zero_length_edges_are_defects);
-    branch.n_defects = branch.defects.total();
     branch.n_charts = branch.analysis.n_charts();
     branch.valid = branch.analysis.valid();
   }
 
   /// Valid first, then fewer defects.
   static bool better(const Branch& x, const Branch& y) {
-    return std::pair(!x.valid, x.n_defects) < std::pair(!y.valid, y.n_defects);
+    return std::pair(!x.valid, x.n_defects()) < std::pair(!y.valid, y.n_defects());
   }
 
   /// Keeps a copy of the best labelling of the search so far.
@@ -177,7 +176,7 @@ class HillClimber {
   /// Straightens the boundaries of a valid branch that still has defects (faces barred by
   /// `allowed` stay). Returns true when the branch is solved.
   bool straighten(Branch& branch, const std::vector<std::uint8_t>& allowed, HillClimbingResult& result) const {
-    if (!options_.straighten_boundaries || !branch.valid || branch.n_defects == 0) return branch.solved();
+    if (!options_.straighten_boundaries || !branch.valid || branch.n_defects() == 0) return branch.solved();
     const auto stats = straighten_turning_points(mesh_, adjacency_, problem_, branch.labels, allowed,
                                                  options_.turning_points, straightening_);
     result.n_straightened += stats.defects_before - stats.defects_after;
@@ -216,7 +215,7 @@ class HillClimber {
       repair_validity(mesh_, adjacency_, problem_, branch.labels, allowed_);
       evaluate(branch);
     }
-    if (options_.straighten_in_steps && branch.valid && branch.n_defects > 0) {
+    if (options_.straighten_in_steps && branch.valid && branch.n_defects() > 0) {
       straighten_turning_points(mesh_, adjacency_, problem_, branch.labels, allowed_, options_.turning_points,
                                 step_straightening_);
       evaluate(branch);

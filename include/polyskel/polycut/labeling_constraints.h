@@ -5,7 +5,9 @@
 /// label masks (frozen charts and their rings, §2.4.2), neighbourhood queries, and a local
 /// re-labelling that runs the graph cut on a region only.
 
+#include <algorithm>
 #include <cstdint>
+#include <queue>
 #include <vector>
 
 #include "polyskel/core/types.h"
@@ -33,6 +35,38 @@ class FaceLocator {
 /// Faces within `rings` vertex-rings of `seeds` (seeds included), ascending.
 std::vector<int> grow_face_region(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency,
                                   const std::vector<int>& seeds, int rings);
+
+/// Faces reached from each seed vertex: its faces that `accept` takes, then their edge
+/// neighbours that `accept` takes and whose centroid (row of `centroids`, #F x 3) lies within
+/// `radius` of that seed (row of `V`), so the far side of a thin part is never reached.
+/// Ascending, each face once.
+template <class Accept>
+std::vector<int> faces_within_radius(const geometry::MeshAdjacency& adjacency, const Eigen::MatrixX3d& V,
+                                     const Eigen::MatrixX3d& centroids, const std::vector<int>& seeds, double radius,
+                                     const Accept& accept) {
+  std::vector<char> in(static_cast<size_t>(centroids.rows()), 0);
+  std::vector<int> region;
+  for (int v : seeds) {
+    const Vec3 centre = V.row(v).transpose();
+    std::queue<int> queue;
+    for (int f : adjacency.vertex_faces.row(v))
+      if (accept(f) && !in[static_cast<size_t>(f)]) in[static_cast<size_t>(f)] = 1, queue.push(f), region.push_back(f);
+    while (!queue.empty()) {
+      const int f = queue.front();
+      queue.pop();
+      for (int k = 0; k < 3; ++k) {
+        const int g = adjacency.face_faces(f, k);
+        if (g < 0 || in[static_cast<size_t>(g)] || !accept(g)) continue;
+        if ((centroids.row(g).transpose() - centre).norm() > radius) continue;
+        in[static_cast<size_t>(g)] = 1;
+        queue.push(g);
+        region.push_back(g);
+      }
+    }
+  }
+  std::sort(region.begin(), region.end());
+  return region;
+}
 
 /// Re-runs the graph cut on `region` only (the rest fixed), with an optional fidelity bias
 /// and allowed masks. Returns true when the labelling changed.
