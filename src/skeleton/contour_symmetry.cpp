@@ -48,6 +48,30 @@ struct Sample {
   int next = 0;     // index of the next sample along the same contour
 };
 
+// Contour samples bucketed by grid cell, each cell's samples contiguous and in index order,
+// position and normal beside the index: the SLS search reads these for ~80 samples per
+// contour sample and rejects most of them on the first two dot products.
+struct SampleGrid {
+  struct Entry {
+    double x, y, nx, ny;
+    int sample;
+  };
+  std::vector<int> begin;  // cell c holds entries[begin[c], begin[c + 1])
+  std::vector<Entry> entries;
+
+  SampleGrid(const std::vector<Sample>& samples, const std::vector<int>& cell_id, int n_cells)
+      : begin(static_cast<std::size_t>(n_cells) + 1, 0), entries(samples.size()) {
+    for (int c : cell_id) ++begin[static_cast<std::size_t>(c) + 1];
+    for (std::size_t c = 1; c < begin.size(); ++c) begin[c] += begin[c - 1];
+    std::vector<int> fill(begin.begin(), begin.end() - 1);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      const Sample& S = samples[i];
+      entries[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_id[i])]++)] = {S.p.x(), S.p.y(), S.n.x(), S.n.y(),
+                                                                                          static_cast<int>(i)};
+    }
+  }
+};
+
 // Gaussian smoothing of a closed polyline (circular convolution), then inward normals.
 void append_smoothed(const std::vector<Vector2d>& pts, double sigma, const render::MaskImage& mask, int contour_id,
                      std::vector<Sample>& out) {
@@ -88,6 +112,11 @@ double bilinear(const cv::Mat& img, const Vector2d& q) {
   const double fx = q.x() - 0.5, fy = q.y() - 0.5;
   const int x0 = floor_int(fx), y0 = floor_int(fy);
   const double tx = fx - x0, ty = fy - y0;
+  if (x0 >= 0 && y0 >= 0 && x0 + 1 < img.cols && y0 + 1 < img.rows) {  // the four pixels inside: no per-pixel test
+    const float* r0 = img.ptr<float>(y0) + x0;
+    const float* r1 = img.ptr<float>(y0 + 1) + x0;
+    return (1 - ty) * ((1 - tx) * double(r0[0]) + tx * double(r0[1])) + ty * ((1 - tx) * double(r1[0]) + tx * double(r1[1]));
+  }
   const auto at = [&](int x, int y) -> double {
     if (x < 0 || y < 0 || x >= img.cols || y >= img.rows) return 0.0;
     return img.at<float>(y, x);
@@ -142,16 +171,19 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
   // meet a's cone of chords.
   const double cell = std::max(4.0, std::min(8.0, max_chord / 4.0));
   const int gw = static_cast<int>(std::ceil(W / cell)) + 1, gh = static_cast<int>(std::ceil(H / cell)) + 1;
-  std::vector<std::vector<int>> grid(static_cast<std::size_t>(gw) * static_cast<std::size_t>(gh));
   const auto cell_of = [&](const Vector2d& p, int& cx, int& cy) {
     cx = std::clamp(static_cast<int>(std::floor(p.x() / cell)), 0, gw - 1);
     cy = std::clamp(static_cast<int>(std::floor(p.y() / cell)), 0, gh - 1);
   };
-  for (int i = 0; i < static_cast<int>(samples.size()); ++i) {
-    int cx = 0, cy = 0;
-    cell_of(samples[static_cast<std::size_t>(i)].p, cx, cy);
-    grid[static_cast<std::size_t>(cy) * gw + cx].push_back(i);
-  }
+  const SampleGrid grid = [&] {
+    std::vector<int> cell_id(samples.size());
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      int cx = 0, cy = 0;
+      cell_of(samples[i].p, cx, cy);
+      cell_id[i] = cy * gw + cx;
+    }
+    return SampleGrid(samples, cell_id, gw * gh);
+  }();
   // Longest contour segment: a root b lies on the segment from a sample, so a cell holds a
   // root's sample only when the cell grown by this length meets the root's cone.
   double longest_segment = 0.0;
@@ -207,19 +239,25 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
         const Vector2d w = Vector2d((gx + 0.5) * cell, (gy + 0.5) * cell) - A.p;
         const double wl = w.norm(), nearest = std::max(0.0, wl - cell_reach);
         if (nearest > reach || w.dot(A.n) + cell_reach < cos_max * nearest) continue;
-        for (int j : grid[static_cast<std::size_t>(gy) * gw + gx]) {
+        const int cell_index = gy * gw + gx;
+        for (int k = grid.begin[static_cast<std::size_t>(cell_index)]; k < grid.begin[static_cast<std::size_t>(cell_index) + 1]; ++k) {
+          const SampleGrid::Entry& e = grid.entries[static_cast<std::size_t>(k)];
+          // Cheap cone tests on the segment's first end, cheapest first: a's side exact up to
+          // the segment length (the root is at most that far from B0), b's side with slack
+          // (its normal turns along the segment).
+          const double dx = e.x - A.p.x(), dy = e.y - A.p.y();
+          const double along = dx * A.n.x() + dy * A.n.y();
+          if (along <= 0.0) continue;
+          const double back = -(dx * e.nx + dy * e.ny);
+          if (back <= 0.0) continue;
+          const double l2 = dx * dx + dy * dy;
+          if (l2 < 4.0 || l2 > reach2) continue;
+          const double l0 = std::sqrt(l2);
+          if (along < cos_max * l0 - (1.0 + cos_max) * longest_segment || back < 0.5 * cos_max * l0) continue;
+          const int j = e.sample;
           if (j == ia) continue;
           const Sample& B0 = samples[static_cast<std::size_t>(j)];
           const Vector2d d0 = B0.p - A.p;
-          const double l2 = d0.squaredNorm();
-          if (l2 < 4.0 || l2 > reach2) continue;
-          // Cheap cone tests on the segment's first end: a's side exact up to the segment
-          // length (the root is at most that far from B0), b's side with slack (its normal
-          // turns along the segment).
-          const double along = d0.dot(A.n), back = -d0.dot(B0.n);
-          if (along <= 0.0 || back <= 0.0) continue;
-          const double l0 = std::sqrt(l2);
-          if (along < cos_max * l0 - (1.0 + cos_max) * longest_segment || back < 0.5 * cos_max * l0) continue;
           const Sample& B1 = samples[static_cast<std::size_t>(B0.next)];
           const Vector2d d1 = B1.p - A.p;
           const double psi0 = (A.n + B0.n).dot(d0), psi1 = (A.n + B1.n).dot(d1);
