@@ -41,7 +41,9 @@ TEST(ContourSymmetry, RectangleGivesItsMidlineAwayFromTheEnds) {
   for (const SymmetryPoint& p : k) {
     EXPECT_NEAR(p.position.y(), 70.0, 0.75);
     EXPECT_NEAR(std::abs(p.axis.x()), 1.0, 0.05);  // the axis runs along the rectangle
-    if (p.position.x() > 60.0 && p.position.x() < 180.0) EXPECT_NEAR(p.thickness_px, 30.0, 1.0);  // half the width
+    if (p.position.x() > 60.0 && p.position.x() < 180.0) {
+      EXPECT_NEAR(p.thickness_px, 30.0, 1.0);  // half the width
+    }
     xmin = std::min(xmin, p.position.x());
     xmax = std::max(xmax, p.position.x());
   }
@@ -81,7 +83,9 @@ TEST(ContourSymmetry, DiscSymmetryCollapsesToItsCentre) {
   EXPECT_GT(s.points.size(), 100U);
   for (const SymmetryPoint& p : s.points) {
     EXPECT_LT((p.position - Eigen::Vector2d(100, 100)).norm(), 0.3 * 60.0);
-    if (p.unique) EXPECT_LT((p.position - Eigen::Vector2d(100, 100)).norm(), 5.0);
+    if (p.unique) {
+      EXPECT_LT((p.position - Eigen::Vector2d(100, 100)).norm(), 5.0);
+    }
   }
 }
 
