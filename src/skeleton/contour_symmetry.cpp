@@ -167,9 +167,11 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
   const double sin_max = std::sin(o.max_chord_angle_deg * M_PI / 180.0);
   const double max_chord = 2.0 * (dt_max / cos_max + 1.0);
 
-  // Uniform grid over the samples. Small cells: the search below visits only the cells that
-  // meet a's cone of chords.
-  const double cell = std::max(4.0, std::min(8.0, max_chord / 4.0));
+  // Uniform grid over the samples. The search below visits only the cells that meet a's cone
+  // of chords; the size only trades cell visits for sample visits (the result is the same):
+  // a third of the longest chord, at most 12 px (callgrind, helix coarse: 1/4 and 8 px 2.25 G,
+  // 1/3 and 12 px 2.19 G, 1/2 and 16 px 2.20 G instructions in contour_symmetry).
+  const double cell = std::max(4.0, std::min(12.0, max_chord / 3.0));
   const int gw = static_cast<int>(std::ceil(W / cell)) + 1, gh = static_cast<int>(std::ceil(H / cell)) + 1;
   const auto cell_of = [&](const Vector2d& p, int& cx, int& cy) {
     cx = std::clamp(static_cast<int>(std::floor(p.x() / cell)), 0, gw - 1);
