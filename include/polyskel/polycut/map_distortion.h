@@ -41,6 +41,14 @@ struct MapEnergyOptions {
   /// Stop when this many eps updates in a row did not lower the number of inverted simplices
   /// (those resting on fixed, folded vertices cannot be untangled).
   int stall_iterations = 10;
+  /// > 0: once an eps update leaves more than `slow_progress_ratio` of the simplices inverted
+  /// before it, only the vertices within this many rings of those still inverted move (the eps
+  /// updates the last few need then cost a small part of the map each), then the whole map once
+  /// more without the simplices still inverted (left to the caller's untangler). 0: the whole map
+  /// until the stall or the cap. Ours (session 7: the bunny's volume map ran 40 eps updates over
+  /// all 116K tets for its last 43 -> 4 inverted tets).
+  int local_untangling_rings = 0;
+  double slow_progress_ratio = 0.5;
 };
 
 /// `mapped`: positions of `surface`'s vertices under the map (same connectivity).

@@ -37,7 +37,7 @@ struct SurfaceMapOptions {
   /// Rings of triangles around the flipped ones that the first untangling pass may move.
   int untangling_rings = 4;
   /// Volume: shape and volume terms balanced.
-  MapEnergyOptions volume_energy{.theta = 0.5, .max_lbfgs_iterations = 100};
+  MapEnergyOptions volume_energy{.theta = 0.5, .max_lbfgs_iterations = 100, .local_untangling_rings = 4};
   /// Untangling sweeps for the volume after the surface moved (see PolycubePositioningOptions);
   /// only used for tets still inverted after the improvement.
   int max_untangle_sweeps = 200;

@@ -4,12 +4,17 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <limits>
+#include <numeric>
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
+
+#include "polyskel/core/log.h"
 
 namespace polyskel::polycut::detail {
 
@@ -20,6 +25,21 @@ std::pair<double, double> chi(double det, double eps) {
   const double root = std::sqrt(eps * eps + det * det);
   const double value = det >= 0.0 ? 0.5 * (det + root) : 0.5 * eps * eps / (root - det);
   return {value, root > 0.0 ? value / root : 0.5};
+}
+
+/// c^(-2/3), the shape term's chi^(-2/d) in 3D, for c > 0: Newton's iteration for the reciprocal
+/// cube root y (y <- y (4 - c y^3) / 3, the error squares each step) from an estimate read off
+/// the exponent bits (within ~5%), with the last step in the corrected form y + y (1 - c y^3) / 3;
+/// within 2 ulp of 1 / cbrt(c^2), about half its cost (the libm cbrt, with its frexp and scalbn,
+/// was 17% of the bunny's CPU time). Subnormal, infinite or NaN c go to the libm expression.
+double inverse_cbrt_squared(double c) {
+  if (!(c >= std::numeric_limits<double>::min() && c <= std::numeric_limits<double>::max()))
+    return 1.0 / std::cbrt(c * c);
+  // The exponent of c^(-1/3) is minus a third of c's: bits(y) ~ 4/3 bits(1) - bits(c) / 3.
+  double y = std::bit_cast<double>(UINT64_C(0x553EF0FF289DD796) - std::bit_cast<std::uint64_t>(c) / 3);
+  for (int step = 0; step < 3; ++step) y *= (4.0 - c * y * y * y) * (1.0 / 3.0);
+  y += y * (1.0 - c * y * y * y) * (1.0 / 3.0);
+  return y * y;
 }
 
 /// Derivative of det J with respect to J (the cofactor matrix).
@@ -36,6 +56,62 @@ Eigen::Matrix3d cofactor(const Eigen::Matrix3d& J) {
   return C;
 }
 
+/// 63-bit Morton (Z-order) code of p in the box [lo, lo + extent]: 21 bits per coordinate,
+/// interleaved, so points near each other in space mostly get codes near each other.
+std::uint64_t morton_code(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& extent) {
+  std::uint64_t code = 0;
+  std::array<std::uint64_t, 3> cell{};
+  for (int a = 0; a < 3; ++a) {
+    const double t = extent(a) > 0.0 ? (p(a) - lo(a)) / extent(a) : 0.0;
+    cell[static_cast<size_t>(a)] = static_cast<std::uint64_t>(std::clamp(t, 0.0, 1.0) * double((1u << 21) - 1));
+  }
+  for (int bit = 20; bit >= 0; --bit)
+    for (int a = 0; a < 3; ++a) code = code << 1 | (cell[static_cast<size_t>(a)] >> bit & 1u);
+  return code;
+}
+
+/// The simplices along a Morton curve through their centroids at X, their vertices renumbered
+/// 0.. in order of first use (`vertex_of_local`: the row of X of each). The corners a simplex
+/// reads and the gradient slots summed per unknown are then near each other in memory; in
+/// TetGen's order a tet's vertex indices spanned 8000 and a vertex's tets 90K of the bunny's
+/// 116K (the loads of the corners and the gather were cache misses, ~30% of its CPU time).
+template <int D>
+std::vector<MapSimplex<D>> in_spatial_order(const std::vector<MapSimplex<D>>& simplices, const Eigen::MatrixX3d& X,
+                                            std::vector<int>& vertex_of_local) {
+  std::vector<Eigen::Vector3d> centroid(simplices.size());
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (size_t s = 0; s < simplices.size(); ++s) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (int v : simplices[s].vertices) c += X.row(v).transpose();
+    centroid[s] = c / double(D + 1);
+    if (centroid[s].allFinite()) {
+      lo = lo.cwiseMin(centroid[s]);
+      hi = hi.cwiseMax(centroid[s]);
+    }
+  }
+  std::vector<std::pair<std::uint64_t, size_t>> order(simplices.size());
+  for (size_t s = 0; s < simplices.size(); ++s)
+    order[s] = {centroid[s].allFinite() ? morton_code(centroid[s], lo, hi - lo) : 0, s};
+  std::sort(order.begin(), order.end());  // ties in input order: deterministic
+  std::vector<int> local_of_vertex(static_cast<size_t>(X.rows()), -1);
+  vertex_of_local.clear();
+  std::vector<MapSimplex<D>> ordered;
+  ordered.reserve(simplices.size());
+  for (const auto& [code, s] : order) {
+    MapSimplex<D> simplex = simplices[s];
+    for (int& v : simplex.vertices) {
+      int& local = local_of_vertex[static_cast<size_t>(v)];
+      if (local < 0) {
+        local = static_cast<int>(vertex_of_local.size());
+        vertex_of_local.push_back(v);
+      }
+      v = local;
+    }
+    ordered.push_back(simplex);
+  }
+  return ordered;
+}
+
 template <int D>
 class MapEnergy {
  public:
@@ -43,27 +119,37 @@ class MapEnergy {
 
   MapEnergy(const std::vector<MapSimplex<D>>& simplices, const Eigen::Matrix<char, Eigen::Dynamic, 3>& free_mask,
             Eigen::MatrixX3d& X, double theta)
-      : simplices_(simplices), X_(X), theta_(theta), index_(Eigen::MatrixX3i::Constant(X.rows(), 3, -1)) {
-    positions_.resize(3 * static_cast<size_t>(X.rows()));
-    for (Eigen::Index v = 0; v < X.rows(); ++v)
-      for (int a = 0; a < 3; ++a) positions_[3 * static_cast<size_t>(v) + static_cast<size_t>(a)] = X(v, a);
+      : simplices_(in_spatial_order(simplices, X, vertex_of_local_)), X_(X), theta_(theta) {
+    const size_t n_local = vertex_of_local_.size();
+    positions_.resize(3 * n_local);
+    std::vector<int> local_of_vertex(static_cast<size_t>(X.rows()), -1);
+    for (size_t l = 0; l < n_local; ++l) {
+      const int v = vertex_of_local_[l];
+      local_of_vertex[static_cast<size_t>(v)] = static_cast<int>(l);
+      for (int a = 0; a < 3; ++a) positions_[3 * l + static_cast<size_t>(a)] = X(v, a);
+    }
+    // Free entries in X's row order (the order FramedEnergy relies on); each keeps its slot in
+    // positions_ (-1: a vertex of no simplex).
+    Eigen::MatrixX3i free_index = Eigen::MatrixX3i::Constant(static_cast<Eigen::Index>(n_local), 3, -1);
     for (Eigen::Index v = 0; v < X.rows(); ++v)
       for (int a = 0; a < 3; ++a)
         if (free_mask(v, a) != 0) {
-          index_(v, a) = static_cast<int>(entries_.size());
+          const int l = local_of_vertex[static_cast<size_t>(v)];
+          if (l >= 0) free_index(l, a) = static_cast<int>(entries_.size());
           entries_.emplace_back(static_cast<int>(v), a);
+          position_of_entry_.push_back(l < 0 ? -1 : 3 * l + a);
         }
-    energy_.resize(simplices.size());
-    det_.resize(simplices.size());
-    gradient_.resize(simplices.size());
+    energy_.resize(simplices_.size());
+    det_.resize(simplices_.size());
+    gradient_.resize(simplices_.size());
     // Per free entry, the (simplex, corner, row) slots of its gradient: the sum is gathered in
     // parallel over entries, in a fixed order within each (deterministic).
     slot_offsets_.assign(entries_.size() + 1, 0);
     auto for_each_slot = [&](auto&& visit) {
-      for (size_t t = 0; t < simplices.size(); ++t)
+      for (size_t t = 0; t < simplices_.size(); ++t)
         for (int k = 0; k <= D; ++k)
           for (int r = 0; r < D; ++r) {
-            const int i = index_(simplices[t].vertices[static_cast<size_t>(k)], simplices[t].axes[static_cast<size_t>(r)]);
+            const int i = free_index(simplices_[t].vertices[static_cast<size_t>(k)], simplices_[t].axes[static_cast<size_t>(r)]);
             if (i >= 0) visit(i, static_cast<int>(t) * (D + 1) * D + k * D + r);
           }
     };
@@ -84,7 +170,7 @@ class MapEnergy {
     for (int i = 0; i < n_free(); ++i) {
       const auto [v, a] = entries_[static_cast<size_t>(i)];
       X_(v, a) = x(i);
-      positions_[3 * static_cast<size_t>(v) + static_cast<size_t>(a)] = x(i);
+      if (const int p = position_of_entry_[static_cast<size_t>(i)]; p >= 0) positions_[static_cast<size_t>(p)] = x(i);
     }
   }
 
@@ -143,7 +229,7 @@ class MapEnergy {
     const double det = J.determinant();
     const auto [c, dc] = chi(det, eps);
     const double trace = J.squaredNorm();
-    const double shape_scale = D == 2 ? 1.0 / c : 1.0 / std::cbrt(c * c);  // chi^(-2/d)
+    const double shape_scale = D == 2 ? 1.0 / c : inverse_cbrt_squared(c);  // chi^(-2/d)
     const double shape = trace * shape_scale;
     const double volume = (det * det + 1.0) / c;
     det_[s] = det;
@@ -158,14 +244,15 @@ class MapEnergy {
     corners.template rightCols<D>() = G;
   }
 
-  const std::vector<MapSimplex<D>>& simplices_;
+  std::vector<int> vertex_of_local_;          // row of X of each local vertex (declared first: set with simplices_)
+  const std::vector<MapSimplex<D>> simplices_;  // in spatial order, local vertex ids
   Eigen::MatrixX3d& X_;
-  // X_ row by row (x, y, z of a vertex adjacent): the simplices read their corners from here, one
-  // cache line per corner instead of three.
+  // The local vertices' positions row by row (x, y, z of a vertex adjacent): the simplices read
+  // their corners from here, one cache line per corner instead of three.
   std::vector<double> positions_;
   double theta_;
-  Eigen::MatrixX3i index_;
-  std::vector<std::pair<int, int>> entries_;
+  std::vector<std::pair<int, int>> entries_;  // free (row of X, axis), in X's row order
+  std::vector<int> position_of_entry_;         // its index in positions_ (-1: in no simplex)
   std::vector<double> energy_, det_;
   using CornerGradients = Eigen::Matrix<double, D, D + 1>;  // column-major: slot = corner * D + row
   static_assert(sizeof(CornerGradients) == sizeof(double) * D * (D + 1), "corner gradients are addressed as one array");
@@ -366,9 +453,11 @@ std::vector<MapSimplex<D>> movable_simplices(const std::vector<MapSimplex<D>>& s
   return movable;
 }
 
+/// `stop_when_slow`: also stop after an eps update that left more than options.slow_progress_ratio
+/// of the simplices inverted before it (the rest is local work, see optimise_foldover_free).
 template <int D, class Energy>
 FoldoverFreeStats minimise_foldover_free(Energy& energy, const std::vector<MapSimplex<D>>& movable, Eigen::MatrixX3d& X,
-                                         const MapEnergyOptions& options) {
+                                         const MapEnergyOptions& options, bool stop_when_slow = false) {
   FoldoverFreeStats stats;
   double min_det = energy.min_det();
   stats.n_inverted_before = energy.n_inverted();
@@ -390,11 +479,19 @@ FoldoverFreeStats minimise_foldover_free(Energy& energy, const std::vector<MapSi
   Eigen::VectorXd gradient;
   double previous = energy.evaluate(x, eps, &gradient);
   int untangled_iterations = 0, fewest_inverted = stats.n_inverted_before, stalled = 0;
+  int inverted_before_update = stats.n_inverted_before;
   for (; stats.n_outer_iterations < options.max_outer_iterations; ++stats.n_outer_iterations) {
     const double e = minimise_lbfgs(energy, x, previous, std::move(gradient), eps, options.max_lbfgs_iterations,
                                     options.lbfgs_memory, step0);
     min_det = energy.min_det();
     const int n_inverted = energy.n_inverted_at_last_determinants();
+    logger().trace("foldover-free map, eps update {}: {} inverted, min det {:.3g}, energy {:.9g}, eps {:.3g}, {} evaluations",
+                   stats.n_outer_iterations, n_inverted, min_det, e, eps, energy.n_evaluations());
+    if (stop_when_slow && n_inverted > 0 && n_inverted > options.slow_progress_ratio * inverted_before_update) {
+      ++stats.n_outer_iterations;
+      break;
+    }
+    inverted_before_update = n_inverted;
     if (n_inverted < fewest_inverted) {
       fewest_inverted = n_inverted;
       stalled = 0;
@@ -424,14 +521,88 @@ FoldoverFreeStats minimise_foldover_free(Energy& energy, const std::vector<MapSi
 
 }  // namespace
 
+namespace {
+
+template <int D>
+double jacobian_determinant(const MapSimplex<D>& simplex, const Eigen::MatrixX3d& X) {
+  Eigen::Matrix<double, D, D> E;
+  for (int k = 0; k < D; ++k)
+    for (int r = 0; r < D; ++r) {
+      const int axis = simplex.axes[static_cast<size_t>(r)];
+      E(r, k) = X(simplex.vertices[static_cast<size_t>(k + 1)], axis) - X(simplex.vertices[0], axis);
+    }
+  return (E * simplex.reference_inverse).determinant();
+}
+
+/// free_mask restricted to the vertices within `rings` rings (through shared simplices) of the
+/// simplices whose `inverted` entry is set.
+template <int D>
+Eigen::Matrix<char, Eigen::Dynamic, 3> free_near(const std::vector<MapSimplex<D>>& simplices, const std::vector<char>& inverted,
+                                                 const Eigen::Matrix<char, Eigen::Dynamic, 3>& free_mask, int rings) {
+  std::vector<char> near(static_cast<size_t>(free_mask.rows()), 0);
+  for (size_t s = 0; s < simplices.size(); ++s)
+    if (inverted[s] != 0)
+      for (int v : simplices[s].vertices) near[static_cast<size_t>(v)] = 1;
+  for (int ring = 0; ring < rings; ++ring) {
+    std::vector<char> grown = near;
+    for (const MapSimplex<D>& simplex : simplices)
+      if (std::any_of(simplex.vertices.begin(), simplex.vertices.end(), [&](int v) { return near[static_cast<size_t>(v)] != 0; }))
+        for (int v : simplex.vertices) grown[static_cast<size_t>(v)] = 1;
+    near.swap(grown);
+  }
+  Eigen::Matrix<char, Eigen::Dynamic, 3> local = free_mask;
+  for (Eigen::Index v = 0; v < local.rows(); ++v)
+    if (near[static_cast<size_t>(v)] == 0) local.row(v).setZero();
+  return local;
+}
+
+template <int D>
+FoldoverFreeStats minimise_on(const std::vector<MapSimplex<D>>& simplices, const Eigen::Matrix<char, Eigen::Dynamic, 3>& free_mask,
+                              Eigen::MatrixX3d& X, const MapEnergyOptions& options, bool stop_when_slow = false) {
+  const std::vector<MapSimplex<D>> movable = movable_simplices(simplices, free_mask);
+  if (movable.empty()) return {};
+  MapEnergy<D> energy(movable, free_mask, X, options.theta);
+  return minimise_foldover_free<D>(energy, movable, X, options, stop_when_slow);
+}
+
+}  // namespace
+
 template <int D>
 FoldoverFreeStats optimise_foldover_free(const std::vector<MapSimplex<D>>& simplices,
                                          const Eigen::Matrix<char, Eigen::Dynamic, 3>& free_mask, Eigen::MatrixX3d& X,
                                          const MapEnergyOptions& options) {
+  if (options.local_untangling_rings <= 0) return minimise_on<D>(simplices, free_mask, X, options);
+  // 1. The whole map while each eps update untangles most of what is left.
   const std::vector<MapSimplex<D>> movable = movable_simplices(simplices, free_mask);
-  if (movable.empty()) return {};
-  MapEnergy<D> energy(movable, free_mask, X, options.theta);
-  return minimise_foldover_free<D>(energy, movable, X, options);
+  FoldoverFreeStats stats = minimise_on<D>(movable, free_mask, X, options, true);
+  if (stats.n_inverted_after == 0) return stats;
+  auto inverted = [&] {
+    std::vector<char> flags(movable.size(), 0);
+    for (size_t s = 0; s < movable.size(); ++s) flags[s] = jacobian_determinant(movable[s], X) > 0.0 ? 0 : 1;
+    return flags;
+  };
+  // 2. What is left is local: only the vertices near it move (the eps updates it needs then cost
+  // a small part of the map each).
+  const FoldoverFreeStats local =
+      minimise_on<D>(movable, free_near(movable, inverted(), free_mask, options.local_untangling_rings), X, options);
+  // 3. The whole map again, without the simplices still inverted (left to the caller's untangler):
+  // the others start positive, so eps starts at the barrier and the true energy is minimised.
+  const std::vector<char> still_inverted = inverted();
+  std::vector<MapSimplex<D>> positive;
+  for (size_t s = 0; s < movable.size(); ++s)
+    if (still_inverted[s] == 0) positive.push_back(movable[s]);
+  const FoldoverFreeStats whole = minimise_on<D>(positive, free_mask, X, options);
+  logger().debug("foldover-free map: inverted {} -> {} (whole map, {} eps updates) -> {} (within {} rings, {} eps updates) -> {} "
+                 "({} left out of the last pass, {} eps updates)",
+                 stats.n_inverted_before, stats.n_inverted_after, stats.n_outer_iterations, local.n_inverted_after,
+                 options.local_untangling_rings, local.n_outer_iterations, whole.n_inverted_after,
+                 std::count(still_inverted.begin(), still_inverted.end(), 1), whole.n_outer_iterations);
+  stats.n_outer_iterations += local.n_outer_iterations + whole.n_outer_iterations;
+  stats.n_evaluations += local.n_evaluations + whole.n_evaluations;
+  const std::vector<char> final_inverted = inverted();
+  stats.n_inverted_after = static_cast<int>(std::count(final_inverted.begin(), final_inverted.end(), 1));
+  stats.energy_after = stats.n_inverted_after == 0 ? whole.energy_after : std::numeric_limits<double>::infinity();
+  return stats;
 }
 
 FoldoverFreeStats optimise_foldover_free_in_frames(const std::vector<MapSimplex<3>>& simplices,
