@@ -158,6 +158,13 @@ class MapEnergy {
     slots_.resize(static_cast<size_t>(slot_offsets_.back()));
     std::vector<int> fill(slot_offsets_.begin(), slot_offsets_.end() - 1);
     for_each_slot([&](int i, int slot) { slots_[static_cast<size_t>(fill[static_cast<size_t>(i)]++)] = slot; });
+    // The gather visits the entries vertex by vertex in the local (spatial) order: the three axes
+    // of a vertex, then its neighbours', read the same simplices' gradients while they are cached.
+    gather_order_.resize(entries_.size());
+    std::iota(gather_order_.begin(), gather_order_.end(), 0);
+    std::stable_sort(gather_order_.begin(), gather_order_.end(), [&](int i, int j) {
+      return position_of_entry_[static_cast<size_t>(i)] < position_of_entry_[static_cast<size_t>(j)];
+    });
   }
 
   [[nodiscard]] int n_free() const { return static_cast<int>(entries_.size()); }
@@ -198,7 +205,8 @@ class MapEnergy {
     if (gradient) {
       gradient->resize(n_free());
       const double* corner_gradients = gradient_.data()->data();
-      tbb::parallel_for(0, n_free(), [&](int i) {
+      tbb::parallel_for(0, n_free(), [&](int rank) {
+        const int i = gather_order_[static_cast<size_t>(rank)];
         double sum = 0.0;
         for (int k = slot_offsets_[static_cast<size_t>(i)]; k < slot_offsets_[static_cast<size_t>(i) + 1]; ++k)
           sum += corner_gradients[slots_[static_cast<size_t>(k)]];
@@ -258,6 +266,7 @@ class MapEnergy {
   static_assert(sizeof(CornerGradients) == sizeof(double) * D * (D + 1), "corner gradients are addressed as one array");
   std::vector<CornerGradients> gradient_;
   std::vector<int> slot_offsets_, slots_;
+  std::vector<int> gather_order_;  // entries by local vertex, then axis
   int n_evaluations_ = 0;
 };
 
