@@ -19,6 +19,12 @@ struct TangledGrid {
   Eigen::Matrix<char, Eigen::Dynamic, 3> free_mask;  // interior vertices
 };
 
+Eigen::Matrix3d edge_matrix(const MapSimplex<3>& tet, const Eigen::MatrixX3d& X) {
+  Eigen::Matrix3d edges;
+  for (int c = 0; c < 3; ++c) edges.col(c) = (X.row(tet.vertices[static_cast<size_t>(c + 1)]) - X.row(tet.vertices[0])).transpose();
+  return edges;
+}
+
 TangledGrid tangled_grid(int n, const std::vector<std::array<int, 3>>& pushed) {
   const int m = n + 1;
   auto index = [m](int i, int j, int k) { return (k * m + j) * m + i; };
@@ -38,14 +44,15 @@ TangledGrid tangled_grid(int n, const std::vector<std::array<int, 3>>& pushed) {
       for (int i = 0; i < n; ++i)
         for (const auto& local : cube_tets) {
           MapSimplex<3> tet;
-          Eigen::Matrix3d edges;
           for (int c = 0; c < 4; ++c)
             tet.vertices[static_cast<size_t>(c)] = index(i + (local[static_cast<size_t>(c)] & 1),
                                                          j + (local[static_cast<size_t>(c)] >> 1 & 1),
                                                          k + (local[static_cast<size_t>(c)] >> 2 & 1));
-          for (int c = 0; c < 3; ++c) edges.col(c) = (grid.X.row(tet.vertices[static_cast<size_t>(c + 1)]) - grid.X.row(tet.vertices[0])).transpose();
-          if (edges.determinant() < 0.0) std::swap(tet.vertices[2], tet.vertices[3]);
-          for (int c = 0; c < 3; ++c) edges.col(c) = (grid.X.row(tet.vertices[static_cast<size_t>(c + 1)]) - grid.X.row(tet.vertices[0])).transpose();
+          Eigen::Matrix3d edges = edge_matrix(tet, grid.X);
+          if (edges.determinant() < 0.0) {
+            std::swap(tet.vertices[2], tet.vertices[3]);
+            edges = edge_matrix(tet, grid.X);
+          }
           tet.axes = {0, 1, 2};
           EXPECT_TRUE(set_reference<3>(tet, edges));
           grid.tets.push_back(tet);
@@ -56,11 +63,7 @@ TangledGrid tangled_grid(int n, const std::vector<std::array<int, 3>>& pushed) {
 
 int n_inverted(const std::vector<MapSimplex<3>>& tets, const Eigen::MatrixX3d& X) {
   int n = 0;
-  for (const MapSimplex<3>& t : tets) {
-    Eigen::Matrix3d e;
-    for (int c = 0; c < 3; ++c) e.col(c) = (X.row(t.vertices[static_cast<size_t>(c + 1)]) - X.row(t.vertices[0])).transpose();
-    n += e.determinant() > 0.0 ? 0 : 1;
-  }
+  for (const MapSimplex<3>& t : tets) n += edge_matrix(t, X).determinant() > 0.0 ? 0 : 1;
   return n;
 }
 

@@ -29,7 +29,7 @@ std::pair<double, double> chi(double det, double eps) {
 
 /// c^(-2/3), the shape term's chi^(-2/d) in 3D, for c > 0: Newton's iteration for the reciprocal
 /// cube root y (y <- y (4 - c y^3) / 3, the error squares each step) from an estimate read off
-/// the exponent bits (within ~5%), with the last step in the corrected form y + y (1 - c y^3) / 3;
+/// the exponent bits (within 3.5%), with the last step in the corrected form y + y (1 - c y^3) / 3;
 /// within 2 ulp of 1 / cbrt(c^2), about half its cost (the libm cbrt, with its frexp and scalbn,
 /// was 17% of the bunny's CPU time). Subnormal, infinite or NaN c go to the libm expression.
 double inverse_cbrt_squared(double c) {
