@@ -5,7 +5,9 @@ Reads DIR/hex.mesh and DIR/grid.mesh (the same hexes in grid units, written by
 polycut_hex_stages) and the input surface. For the worst hexes: scaled Jacobian, padding or core
 hex, the PolyCube feature at its boundary vertices (from the inside cells around each boundary grid
 vertex: 1 convex corner, 2 convex edge, 4 face, 6 concave edge, 3/5/7 concave corners), the part's
-thickness in cells along each axis through it (1-2: a thin part or a short PolyCube edge). For
+thickness in cells along each axis through it (1-2: a thin part or a short PolyCube edge), the
+corner angles of its boundary quads on the input (a quad angle near 180 degrees bounds the hex's
+scaled Jacobian by sin(angle): the two quad edges are two of the three edges of that corner). For
 the Hausdorff distance (dense samples, both ways): the maximum, where it is, the feature of the
 nearest hex boundary vertex and the input's dihedral angle there.
 Usage: hex_diagnose.py DIR MESH [--worst N]
@@ -67,6 +69,19 @@ def main():
             out.append(n)
         return out
 
+    def quad_angles(q):
+        """Corner angles (degrees) of a boundary quad on the input: near 180 = a collapsed quad,
+        which bounds the scaled Jacobian of its hex by sin(angle)."""
+        out = []
+        for i in range(4):
+            u, w = V[q[(i + 1) % 4]] - V[q[i]], V[q[(i + 3) % 4]] - V[q[i]]
+            out.append(round(float(np.degrees(np.arccos(np.clip(u @ w / np.linalg.norm(u) / np.linalg.norm(w), -1, 1)))), 1))
+        return out
+
+    quads_of_vertex = {}
+    for qi, q in enumerate(Q):
+        for v in q:
+            quads_of_vertex.setdefault(int(v), []).append(qi)
     order = np.argsort(sj)
     worst = []
     for h in order[:a.worst]:
@@ -76,6 +91,8 @@ def main():
         worst.append({"hex": int(h), "sj": round(float(sj[h]), 4), "padding": bool(padding[h]),
                       "boundary_vertices": len(bverts), "features": dict(kinds),
                       "thickness_cells_xyz": thickness(cell), "grid_cell": list(map(int, cell)),
+                      "boundary_quad_angles_deg": [quad_angles(Q[qi]) for qi in sorted({qi for v in H[h] for qi in quads_of_vertex.get(int(v), [])})
+                                                   if set(Q[qi]) <= set(H[h])],
                       "position": [round(float(x), 4) for x in V[H[h]].mean(0)]})
     below = {t: int((sj < t).sum()) for t in (0.2, 0.3, 0.4)}
     below_padding = {t: int((sj[padding] < t).sum()) for t in (0.2, 0.3, 0.4)}

@@ -6,16 +6,19 @@
 //                                              volume half up to the map; stores it in CACHE
 //   polycut_hex_stages hex CACHE OUTDIR [KEY=VALUE...]
 //                                              hex stages on CACHE; writes OUTDIR/hex.mesh (and
-//                                              grid.mesh: the same hexes in grid units) and prints one JSON line (SJ, inverted hexes, Hausdorff)
+//                                              grid.mesh: the same hexes in grid units) and prints one JSON line (SJ, inverted hexes, Hausdorff,
+//                                              moves kept by the smoothing passes); POLYSKEL_DEBUG=1 logs each pass
 // KEY: hex_count, padding, slide_reach, sweeps, threshold, worst_reach, fidelity, rings, quality, no_sliding (=1).
 #include <fmt/core.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "polyskel/core/error.h"
+#include "polyskel/core/log.h"
 #include "polyskel/io/labels_io.h"
 #include "polyskel/io/read_mesh.h"
 #include "polyskel/io/volume_io.h"
@@ -94,6 +97,8 @@ void apply_option(polycut::PolycubeVolumeOptions& o, const std::string& key, dou
 }
 
 int run(int argc, char** argv) {
+  // The smoothing passes report what they did at debug level (moves kept per pass).
+  if (std::getenv("POLYSKEL_DEBUG") != nullptr) set_log_level(spdlog::level::debug);
   const std::string mode = argc > 1 ? argv[1] : "";
   if (mode == "map" && argc == 5) {
     const TriMesh mesh = io::read_mesh(argv[2]);
@@ -122,10 +127,11 @@ int run(int argc, char** argv) {
     for (const auto& [stage, seconds] : r.times) smoothing += stage == "hex smoothing" ? seconds : 0.0;
     fmt::print("{{\"hexes\": {}, \"sj_min\": {:.4f}, \"sj_mean\": {:.4f}, \"sj_p01\": {:.4f}, \"inverted_hexes\": {}, "
                "\"hausdorff_pct\": {:.3f}, \"surface_to_hex_pct\": {:.3f}, \"hex_to_surface_pct\": {:.3f}, "
-               "\"quantised_inverted_tets\": {}, \"smoothing_s\": {:.1f}}}\n",
+               "\"quantised_inverted_tets\": {}, \"worst_hex_moves\": {}, \"fidelity_moves\": {}, \"smoothing_s\": {:.1f}}}\n",
                r.hex.hexes.H.rows(), r.hex_quality.min, r.hex_quality.mean, r.hex_quality.p01, r.hex_quality.n_inverted,
                100.0 * r.hausdorff_rel, 100.0 * r.hausdorff.surface_to_boundary / r.input_diagonal,
-               100.0 * r.hausdorff.boundary_to_surface / r.input_diagonal, r.quantized.n_inverted_tets, smoothing);
+               100.0 * r.hausdorff.boundary_to_surface / r.input_diagonal, r.quantized.n_inverted_tets,
+               r.hex_smoothing.n_worst_hex_moves, r.hex_smoothing.n_fidelity_moves, smoothing);
     return 0;
   }
   fmt::print(stderr, "usage: {0} map MESH LABELS CACHE | {0} hex CACHE OUTDIR [KEY=VALUE...]\n", argv[0]);
