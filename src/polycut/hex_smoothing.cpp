@@ -101,6 +101,9 @@ struct Slider {
   int second_chart = -1;  ///< -1: on the chart (on the whole surface when chart is -1 too)
   Vec3 origin = Vec3::Zero();  ///< where the map put it
   double reach = 0.0;          ///< how far from `origin` it may go
+  /// Its moves in the worst-hex search may not bring its quads further from the input at all
+  /// (not even within the fidelity tolerance): a corner on a crease, which its quads would cut.
+  bool strict_fidelity = false;
 };
 
 /// Per vertex, the length of its shortest hex edge, or the mean length of its hex edges.
@@ -161,20 +164,32 @@ std::vector<Slider> boundary_sliders(const HexMesh& hexes, const QuadMatrix& qua
       if (foot && foot->distance <= tolerance) charts.push_back(foot->chart);
     }
     if (charts.size() != labels.size() || labels.size() > 3) continue;
-    bool creased = false;
+    int n_creased = 0;
+    bool opposite_creased = false;
     for (size_t a = 0; a < charts.size(); ++a)
       for (size_t b = a + 1; b < charts.size(); ++b)
-        creased = creased || projection.chart_normal(p, charts[a]).dot(projection.chart_normal(p, charts[b])) < cos_feature;
+        if (projection.chart_normal(p, charts[a]).dot(projection.chart_normal(p, charts[b])) < cos_feature) {
+          ++n_creased;
+          opposite_creased = opposite_creased || labels[a] / 2 == labels[b] / 2;
+        }
     Slider slider{v, -1, -1, p, options.slide_reach * shortest_edge[static_cast<size_t>(v)]};
     if (labels.size() == 1) {
       slider.chart = charts[0];
-    } else if (creased && labels.size() == 2 && labels[0] / 2 != labels[1] / 2) {
+    } else if (opposite_creased || (labels.size() == 3 && n_creased == 3)) {
+      continue;  // a feature corner (three creases meet), or a crease between opposite labels: stays
+    } else if (labels.size() == 2 && n_creased > 0) {
       const std::optional<detail::ChartProjection::Foot> foot = projection.nearest_on_curve(p, labels[0], labels[1]);
       if (!foot || foot->distance > tolerance) continue;
       slider.chart = foot->chart;
       slider.second_chart = foot->second_chart;
-    } else if (creased) {
-      continue;  // a creased corner, or a vertex of two opposite labels: stays
+    } else if (n_creased > 0) {
+      // A PolyCube corner on a crease of the input that is no corner of it (one or two of its
+      // three chart pairs creased: a thin part's rim meeting its side on a coarse tessellation,
+      // a corner placed along a CAD edge). Fixed, it keeps the angles the map gave its three
+      // quads, and a quad angle a bounds the scaled Jacobian by sin(a) (bunny: 167 degrees,
+      // SJ 0.061). It slides on the surface in the worst-hex search only, and only where its
+      // quads come no further from the input than they were (they would cut the crease).
+      slider.strict_fidelity = true;
     }
     sliders.push_back(slider);
   }
@@ -395,7 +410,9 @@ int raise_worst_hexes(HexMesh& hexes, const std::vector<Eigen::Matrix3d>& frames
         double current = local_min(v);
         const double edge = mean_edge[static_cast<size_t>(v)];
         const bool guarded = fidelity != nullptr && fidelity->on_boundary(v);
-        const double allowed = guarded ? std::max(tolerance, fidelity->deviation(hexes.V, v)) : 0.0;
+        const int own = slider_of[static_cast<size_t>(v)];
+        const bool strict = own >= 0 && sliders[static_cast<size_t>(own)].strict_fidelity;
+        const double allowed = guarded ? std::max(strict ? 0.0 : tolerance, fidelity->deviation(hexes.V, v)) : 0.0;
         for (double fraction = 0.2; fraction > 0.01; fraction *= 0.5)
           for (int j = 0; j < 3; ++j) {
             if (!local_mask(v, j)) continue;
@@ -490,6 +507,7 @@ HexSmoothingStats smooth(HexMesh& hexes, const QuadMatrix& boundary_quads, const
     const double tolerance = 1e-9 * (hexes.V.colwise().maxCoeff() - hexes.V.colwise().minCoeff()).norm();
     sliders = boundary_sliders(hexes, boundary_quads, *support, *projection, in_region, tolerance, options);
     for (const Slider& s : sliders) {
+      if (s.strict_fidelity) continue;  // only in the guarded worst-hex search (below)
       moving[static_cast<size_t>(s.vertex)] = 1;
       local_mask(s.vertex, 0) = 1;
       if (s.second_chart < 0) local_mask(s.vertex, 1) = 1;  // in a tangent plane (a chart or the surface)
@@ -519,7 +537,7 @@ HexSmoothingStats smooth(HexMesh& hexes, const QuadMatrix& boundary_quads, const
     const double reference_hex_volume = 6.0 * simplices.front().weight;
     std::vector<detail::Tether> tethers;
     for (const Slider& s : sliders)
-      if (s.reach > 0.0) tethers.push_back({s.vertex, s.origin, 4.0 * reference_hex_volume / (s.reach * s.reach)});
+      if (s.reach > 0.0 && !s.strict_fidelity) tethers.push_back({s.vertex, s.origin, 4.0 * reference_hex_volume / (s.reach * s.reach)});
     Eigen::MatrixX3d V = hexes.V;
     const int rounds = sliders.empty() ? 1 : options.slide_rounds;
     for (int round = 0; round < rounds; ++round) {
@@ -532,7 +550,7 @@ HexSmoothingStats smooth(HexMesh& hexes, const QuadMatrix& boundary_quads, const
       // Back onto the input: the tangent moves leave the curved surface by second-order amounts.
       // Unclamped: snapping to the reach here would invert what the optimisation just untangled.
       for (const Slider& s : sliders)
-        V.row(s.vertex) = projection->project(V.row(s.vertex).transpose(), s.chart, s.second_chart).point.transpose();
+        if (!s.strict_fidelity) V.row(s.vertex) = projection->project(V.row(s.vertex).transpose(), s.chart, s.second_chart).point.transpose();
       MeshState state = measure(hexes, V);
       // A round that does not improve ends the rounds: where inverted corners cannot be untangled
       // each further round would run to the stall criterion again.
@@ -554,6 +572,9 @@ HexSmoothingStats smooth(HexMesh& hexes, const QuadMatrix& boundary_quads, const
   }
   if (smoothing && options.worst_hex_sweeps > 0) {
     if (projection) update_frames(*projection, sliders, hexes.V, frames);  // at the final positions
+    if (fidelity)  // the corners on a crease join, in their tangent planes, guarded strictly
+      for (const Slider& s : sliders)
+        if (s.strict_fidelity) local_mask.row(s.vertex) << 1, 1, 0;
     // Each move raises the smallest scaled Jacobian of the vertex's hexes, so the mesh minimum
     // never drops; kept unless it inverts more corners (possible only around inverted hexes).
     stats.n_worst_hex_moves =

@@ -9,8 +9,10 @@
 /// PolyCube face moves in the tangent plane of its input chart, a vertex on a PolyCube edge along
 /// the tangent of the curve between its two charts where the input is creased there (else on the
 /// surface, as do corners on smooth parts), then all are projected back (closest point on that
-/// chart, curve or the surface), `slide_rounds` times; creased PolyCube corners stay. Without it, the boundary
-/// vertices stay where the map put them, on the input surface.
+/// chart, curve or the surface), `slide_rounds` times. PolyCube corners where three creases meet
+/// stay; a corner on a crease that is no corner of the input (one or two of its chart pairs
+/// creased) slides on the surface in the worst-hex search only, where its quads come no further
+/// from the input. Without it, the boundary vertices stay where the map put them, on the input surface.
 ///
 /// References:
 ///  - V. Garanzha et al., "Foldover-free maps in 50 lines of code", ACM TOG 40(4), 2021 (energy).
@@ -43,8 +45,10 @@ struct HexSmoothingOptions {
   /// (free sliding lets the quads grow over curved tips: measured in docs/polycut_volume.md).
   double slide_reach = 0.3;
   /// Where the input's normals on the two sides of a chart boundary differ by more than this, the
-  /// boundary is a crease: its hex vertices slide along it and its corners stay. Elsewhere
-  /// PolyCube edge and corner vertices slide on the surface like the others.
+  /// boundary is a crease: its hex vertices slide along it and corners where three creases meet
+  /// stay (a corner with one or two creased chart pairs moves only in the worst-hex search,
+  /// never away from the input). Elsewhere PolyCube edge and corner vertices slide on the
+  /// surface like the others.
   double feature_angle_deg = 30.0;
   /// Then sweeps of a greedy search raising the minimum scaled Jacobian around the hexes below
   /// `worst_hex_threshold` (each vertex along its allowed directions; 0 sweeps: off).
