@@ -75,11 +75,14 @@ void register_check(CLI::App& app, const GlobalOptions& /*global*/) {
         "{}: {} and {}\n  charts {}  corners {}  boundaries {}  turning points {} (coarse {}, strict {})\n"
         "  opposite adjacencies {} edge / {} vertex  charts with < 4 neighbours {}  corners of valence != 3 {}\n"
         "  zero-length PolyCube edges {} (not embeddable when > 0)\n"
+        "  realisable as a PolyCube (some plane order embeds every face): {}\n"
         "  fidelity {:.1f} deg mean, {:.1f} max\n",
         *labels_path, s.valid ? "valid" : "INVALID", s.n_turning_points == 0 ? "monotone" : "NOT monotone",
         s.n_charts, s.n_corners, s.n_boundaries, s.n_turning_points, s.n_turning_points_persistence,
         s.n_turning_points_strict, s.n_opposite_edge_adjacencies, s.n_opposite_vertex_adjacencies,
-        s.n_charts_with_few_neighbours, s.n_corners_bad_valence, s.n_zero_length_edges, s.fidelity_mean_deg,
+        s.n_charts_with_few_neighbours, s.n_corners_bad_valence, s.n_zero_length_edges,
+        s.realisable == "no" ? fmt::format("NO ({} faces and corners cannot be embedded)", s.n_unrealisable_faces) : s.realisable,
+        s.fidelity_mean_deg,
         s.fidelity_max_deg);
     print_report(*as_json, report, text);
     return s.valid && s.n_turning_points == 0 ? 0 : 3;

@@ -144,6 +144,7 @@ int run_polycube(PolycubeArguments& a) {
                           {"misturned_faces", volume->n_faces_misturned},
                           {"misturned_faces_after_repair", volume->n_faces_misturned_after},
                           {"reoriented_plane_pairs", volume->n_plane_pairs_reoriented},
+                          {"labeling_unrealisable", volume->labeling_unrealisable},
                           {"planarity_residual_rel", volume->planarity_residual_rel},
                           {"inverted_tets", volume->n_inverted_tets},
                           {"flipped_triangles", volume->n_flipped_faces},
@@ -257,6 +258,8 @@ nlohmann::json labeling_summary_json(const polycut::LabelingSummary& s) {
           {"charts_with_fewer_than_4_neighbours", s.n_charts_with_few_neighbours},
           {"corners_with_valence_not_3", s.n_corners_bad_valence},
           {"zero_length_edges", s.n_zero_length_edges},
+          {"realisable", s.realisable},
+          {"unrealisable_faces_and_corners", s.n_unrealisable_faces},
           {"fidelity_mean_deg", s.fidelity_mean_deg},
           {"fidelity_max_deg", s.fidelity_max_deg}};
 }

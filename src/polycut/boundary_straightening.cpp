@@ -16,6 +16,7 @@
 #include "polyskel/geometry/mesh_measures.h"
 #include "polyskel/polycut/labeling_constraints.h"
 #include "polyskel/polycut/labeling_defects.h"
+#include "polyskel/polycut/polycube_edge_orientation.h"
 #include "polyskel/polycut/validity_repair.h"
 
 namespace polyskel::polycut {
@@ -244,6 +245,7 @@ class Straightener {
     min_feature_crease_ = min_feature_crease_rad;
     LabelingState state(mesh_, adjacency_, labels, turning_points_, options_.remove_zero_length_edges);
     const int charts_before = state.analysis.n_charts();
+    const bool realisable = state.analysis.valid() && polycube_realisability(mesh_, labels).realisable;
     std::vector<char> tried(static_cast<size_t>(mesh_.n_faces()), 0);
     while (true) {
       const int chart = smallest_untried_chart(state.analysis, areas, max_faces, max_area, tried);
@@ -265,7 +267,8 @@ class Straightener {
                        next.analysis.valid(), state.n_defects(), next.n_defects());
         return next.analysis.valid() && state.no_new_defects_in(next) &&
                next.analysis.n_charts() < state.analysis.n_charts() &&
-               next.charts_smaller_than(max_faces) < state.charts_smaller_than(max_faces);
+               next.charts_smaller_than(max_faces) < state.charts_smaller_than(max_faces) &&
+               stays_realisable(realisable, candidate);
       });
     }
     return charts_before - state.analysis.n_charts();
@@ -278,6 +281,7 @@ class Straightener {
   /// boundaries moved.
   int polish_boundaries(Labeling& labels, double radius_in_edges) {
     LabelingState state(mesh_, adjacency_, labels, turning_points_, options_.remove_zero_length_edges);
+    const bool realisable = state.analysis.valid() && polycube_realisability(mesh_, labels).realisable;
     int moved = 0;
     for (size_t b = 0; b < state.analysis.boundaries.size(); ++b) {
       const ChartBoundary boundary = state.analysis.boundaries[b];
@@ -295,7 +299,7 @@ class Straightener {
       LabelingState next(mesh_, adjacency_, candidate, turning_points_, options_.remove_zero_length_edges);
       if (next.analysis.valid() != state.analysis.valid() || next.analysis.n_charts() != state.analysis.n_charts() ||
           next.analysis.boundaries.size() != state.analysis.boundaries.size() ||
-          !state.no_new_defects_in(next))
+          !state.no_new_defects_in(next) || !stays_realisable(realisable, candidate))
         continue;
       labels = std::move(candidate);
       state = std::move(next);
@@ -305,6 +309,12 @@ class Straightener {
   }
 
  private:
+  /// A clean-up may not turn a labelling some PolyCube realises into one none does
+  /// (polycube_edge_orientation.h); `candidate` must be valid.
+  [[nodiscard]] bool stays_realisable(bool realisable, const Labeling& candidate) const {
+    return !realisable || polycube_realisability(mesh_, candidate).realisable;
+  }
+
   /// Re-cuts growing rings around `chart` among the labels found there, the chart's own label
   /// barred wherever another chart of that label does not already hold the face (so the
   /// chart cannot just move next door), smallest ring and weakest compactness first. The

@@ -7,5 +7,9 @@ set(POLYCUT_LABELING_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/labeling_constraints.cpp
   ${CMAKE_CURRENT_LIST_DIR}/validity_repair.cpp
   ${CMAKE_CURRENT_LIST_DIR}/hill_climbing.cpp
+  # realisability of a labelling (some order of its planes embeds every face), used by the
+  # clean-ups and by the positioning
+  ${CMAKE_CURRENT_LIST_DIR}/detail/polycube_charts.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/polycube_edge_orientation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/boundary_straightening.cpp
   ${CMAKE_CURRENT_LIST_DIR}/polycut_labeling.cpp)

@@ -3,16 +3,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <optional>
 #include <map>
 #include <set>
 #include <unordered_map>
 #include <utility>
 
 #include "polycut/detail/polycube_charts.h"
+#include "polyskel/core/log.h"
 
 namespace polyskel::polycut {
 
 namespace {
+
+/// Nodes the exact orientation repair may visit (a few seconds at worst).
+constexpr long kExactRepairNodeBudget = 2'000'000;
 
 /// One PolyCube edge on a face's boundary walk: `direction` +1 when the walk (face on the left)
 /// goes from the edge's first corner to its last.
@@ -118,6 +125,42 @@ FaceCycles face_cycles(const TriMesh& surface, const detail::PolycubeCharts& cha
   return cycles;
 }
 
+/// The turn of a face's boundary walk at the corner before step `i` of `loop`, under the edge signs.
+struct Turn {
+  int quarter = 0;         ///< +1 left, -1 right (a reflex face angle), 0 straight on
+  bool reversal = false;   ///< the walk doubles back: never embedded
+  int corner = -1;         ///< the surface vertex of the corner
+};
+
+Turn turn_at(const std::vector<FaceStep>& loop, size_t i, const std::array<int, 2>& uv,
+             const std::vector<PolycubeEdge>& edges, const std::vector<int>& sign) {
+  auto direction = [&](const FaceStep& s) {  // 2D direction of the step in the face's (u, v)
+    const PolycubeEdge& e = edges[static_cast<size_t>(s.edge)];
+    const int d = s.direction * sign[static_cast<size_t>(s.edge)];
+    return std::array<int, 2>{e.axis == uv[0] ? d : 0, e.axis == uv[1] ? d : 0};
+  };
+  const FaceStep& previous = loop[(i + loop.size() - 1) % loop.size()];
+  const std::array<int, 2> a = direction(previous), b = direction(loop[i]);
+  const PolycubeEdge& e = edges[static_cast<size_t>(previous.edge)];
+  return {a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1] < 0,
+          previous.direction > 0 ? e.vertices.back() : e.vertices.front()};
+}
+
+/// Quarter turns of chart c's face polygon, and how wrong they are (0 for an embeddable walk).
+std::pair<int, int> face_turning(const FaceCycles& cycles, size_t c, const std::vector<PolycubeEdge>& edges,
+                                 const std::vector<int>& sign) {
+  const std::array<int, 2> uv = detail::chart_plane_axes(cycles.chart_label[c]);
+  int turning = 0, reversals = 0;
+  for (const std::vector<FaceStep>& loop : cycles.loops[c])
+    for (size_t i = 0; i < loop.size(); ++i) {
+      const Turn t = turn_at(loop, i, uv, edges, sign);
+      turning += t.quarter;
+      reversals += t.reversal ? 1 : 0;
+    }
+  const int wrong = cycles.checkable[c] ? std::abs(turning - cycles.expected_turning[c]) / 2 + 2 * reversals : 0;
+  return {turning, wrong};
+}
+
 /// Turning numbers and corner angles of every face under the edge signs.
 struct TurningState {
   std::vector<int> turning;
@@ -131,31 +174,16 @@ TurningState evaluate_turning(const FaceCycles& cycles, const std::vector<Polycu
   state.turning.assign(cycles.loops.size(), 0);
   std::map<int, int> reflex_at_corner;
   for (size_t c = 0; c < cycles.loops.size(); ++c) {
-    const std::array<int, 2> uv = detail::chart_plane_axes(cycles.chart_label[c]);
-    int turning = 0, reversals = 0;
-    for (const std::vector<FaceStep>& loop : cycles.loops[c]) {
-      auto direction = [&](const FaceStep& s) {  // 2D direction of the step in the face's (u, v)
-        const PolycubeEdge& e = edges[static_cast<size_t>(s.edge)];
-        const int d = s.direction * sign[static_cast<size_t>(s.edge)];
-        return std::array<int, 2>{e.axis == uv[0] ? d : 0, e.axis == uv[1] ? d : 0};
-      };
-      for (size_t i = 0; i < loop.size(); ++i) {
-        const FaceStep& previous = loop[(i + loop.size() - 1) % loop.size()];
-        const std::array<int, 2> a = direction(previous), b = direction(loop[i]);
-        const int turn = a[0] * b[1] - a[1] * b[0];
-        turning += turn;
-        if (a[0] * b[0] + a[1] * b[1] < 0) ++reversals;  // the walk doubles back: never embedded
-        if (turn < 0) {
-          const PolycubeEdge& e = edges[static_cast<size_t>(previous.edge)];
-          ++reflex_at_corner[previous.direction > 0 ? e.vertices.back() : e.vertices.front()];
-        }
-      }
-    }
+    const auto [turning, wrong] = face_turning(cycles, c, edges, sign);
     state.turning[c] = turning;
-    if (!cycles.checkable[c]) continue;
-    const int wrong = std::abs(turning - cycles.expected_turning[c]) / 2 + 2 * reversals;
     state.badness += wrong;
     state.n_bad_faces += wrong > 0 ? 1 : 0;
+    const std::array<int, 2> uv = detail::chart_plane_axes(cycles.chart_label[c]);
+    for (const std::vector<FaceStep>& loop : cycles.loops[c])
+      for (size_t i = 0; i < loop.size(); ++i) {
+        const Turn t = turn_at(loop, i, uv, edges, sign);
+        if (t.quarter < 0) ++reflex_at_corner[t.corner];
+      }
   }
   for (const auto& [corner, n_reflex] : reflex_at_corner)
     if (n_reflex > 1) {
@@ -164,6 +192,154 @@ TurningState evaluate_turning(const FaceCycles& cycles, const std::vector<Polycu
     }
   return state;
 }
+
+/// Exact repair, for when no single or double flip lowers the badness (fertility: a +X face with
+/// two holes, one loop turned the wrong way, which no flip of one or two plane pairs can turn
+/// without breaking a neighbouring face): branch and bound over the orders of the plane pairs,
+/// minimising the summed cost under the constraints that every face turns as an embedded face
+/// and no corner has two reflex angles. Depth first, pairs in an order that completes
+/// constraints early, bounded by a node budget (the problem is a constraint satisfaction
+/// problem, exponential in the worst case; fertility needs a few thousand nodes).
+class ExactOrientation {
+ public:
+  ExactOrientation(const FaceCycles& cycles, const std::vector<PolycubeEdge>& edges, const std::vector<int>& pair_of_edge,
+                   size_t n_pairs, std::function<double(size_t, int)> cost)
+      : cycles_(cycles), edges_(edges), pair_of_edge_(pair_of_edge), cost_(std::move(cost)), edges_of_pair_(n_pairs) {
+    for (size_t e = 0; e < edges.size(); ++e)
+      if (pair_of_edge[e] >= 0) edges_of_pair_[static_cast<size_t>(pair_of_edge[e])].push_back(e);
+    collect_constraints();
+    order_variables();
+  }
+
+  /// The cheapest orders satisfying every constraint, starting from `preferred`; nullopt when
+  /// none was found within `node_budget` nodes.
+  [[nodiscard]] bool ran_out_of_budget() const { return nodes_left_ < 0; }
+
+  std::optional<std::vector<int>> solve(const std::vector<int>& preferred, long node_budget) {
+    order_ = preferred;
+    sign_.assign(edges_.size(), 0);
+    for (size_t i = 0; i < order_.size(); ++i) set_order(i, order_[i]);
+    nodes_left_ = node_budget;
+    best_cost_ = std::numeric_limits<double>::infinity();
+    best_.reset();
+    search(0, 0.0);
+    logger().debug("edge orientation: exact repair over {} pairs and {} constraints: {} after {} nodes", variables_.size(),
+                   constraints_.size(), best_ ? "solved" : (nodes_left_ < 0 ? "budget exhausted" : "infeasible"),
+                   node_budget - std::max(nodes_left_, 0L));
+    return best_;
+  }
+
+ private:
+  struct Constraint {
+    int chart = -1;                          ///< a face's turning, or
+    std::vector<std::array<size_t, 3>> turns;  ///< a corner's turns (chart, loop, step)
+    std::vector<int> pairs;
+  };
+
+  void collect_constraints() {
+    std::map<int, Constraint> corners;
+    for (size_t c = 0; c < cycles_.loops.size(); ++c) {
+      Constraint face;
+      face.chart = static_cast<int>(c);
+      const std::array<int, 2> uv = detail::chart_plane_axes(cycles_.chart_label[c]);
+      for (size_t l = 0; l < cycles_.loops[c].size(); ++l) {
+        const std::vector<FaceStep>& loop = cycles_.loops[c][l];
+        for (size_t i = 0; i < loop.size(); ++i) {
+          const int pair = pair_of_edge_[static_cast<size_t>(loop[i].edge)];
+          if (pair >= 0) face.pairs.push_back(pair);
+          const int corner = turn_at(loop, i, uv, edges_, std::vector<int>(edges_.size(), 1)).corner;
+          Constraint& at = corners[corner];
+          at.turns.push_back({c, l, i});
+          for (const FaceStep& s : {loop[(i + loop.size() - 1) % loop.size()], loop[i]})
+            if (pair_of_edge_[static_cast<size_t>(s.edge)] >= 0) at.pairs.push_back(pair_of_edge_[static_cast<size_t>(s.edge)]);
+        }
+      }
+      if (cycles_.checkable[c]) constraints_.push_back(std::move(face));
+    }
+    for (auto& [corner, constraint] : corners)
+      if (constraint.turns.size() > 1) constraints_.push_back(std::move(constraint));
+    for (Constraint& constraint : constraints_) {
+      std::sort(constraint.pairs.begin(), constraint.pairs.end());
+      constraint.pairs.erase(std::unique(constraint.pairs.begin(), constraint.pairs.end()), constraint.pairs.end());
+    }
+  }
+
+  /// Variables in the order that completes the most constrained constraint next; each
+  /// constraint is checked at the depth where its last pair is set.
+  void order_variables() {
+    std::vector<int> position(edges_of_pair_.size(), -1);
+    std::vector<char> done(constraints_.size(), 0);
+    while (true) {
+      int pick = -1;
+      size_t fewest = std::numeric_limits<size_t>::max();
+      for (size_t k = 0; k < constraints_.size(); ++k) {
+        if (done[k]) continue;
+        size_t open = 0;
+        for (int p : constraints_[k].pairs) open += position[static_cast<size_t>(p)] < 0 ? 1 : 0;
+        if (open < fewest) fewest = open, pick = static_cast<int>(k);
+      }
+      if (pick < 0) break;
+      done[static_cast<size_t>(pick)] = 1;
+      for (int p : constraints_[static_cast<size_t>(pick)].pairs)
+        if (position[static_cast<size_t>(p)] < 0) {
+          position[static_cast<size_t>(p)] = static_cast<int>(variables_.size());
+          variables_.push_back(static_cast<size_t>(p));
+        }
+    }
+    checks_at_depth_.assign(variables_.size() + 1, {});
+    for (size_t k = 0; k < constraints_.size(); ++k) {
+      int last = -1;
+      for (int p : constraints_[k].pairs) last = std::max(last, position[static_cast<size_t>(p)]);
+      checks_at_depth_[static_cast<size_t>(last + 1)].push_back(k);
+    }
+  }
+
+  void set_order(size_t pair, int o) {
+    order_[pair] = o;
+    for (size_t e : edges_of_pair_[pair]) sign_[e] = o * (edges_[e].first_plane < edges_[e].last_plane ? 1 : -1);
+  }
+
+  [[nodiscard]] bool satisfied(const Constraint& constraint) const {
+    if (constraint.chart >= 0) return face_turning(cycles_, static_cast<size_t>(constraint.chart), edges_, sign_).second == 0;
+    int reflex = 0;
+    for (const auto& [c, l, i] : constraint.turns) {
+      const std::array<int, 2> uv = detail::chart_plane_axes(cycles_.chart_label[c]);
+      reflex += turn_at(cycles_.loops[c][l], i, uv, edges_, sign_).quarter < 0 ? 1 : 0;
+    }
+    return reflex <= 1;
+  }
+
+  void search(size_t depth, double cost) {
+    if (cost >= best_cost_ || nodes_left_-- <= 0) return;
+    for (size_t k : checks_at_depth_[depth])
+      if (!satisfied(constraints_[k])) return;
+    if (depth == variables_.size()) {
+      best_cost_ = cost;
+      best_ = order_;
+      return;
+    }
+    const size_t pair = variables_[depth];
+    const int first = order_[pair];
+    for (const int o : {first, -first}) {
+      set_order(pair, o);
+      search(depth + 1, cost + cost_(pair, o));
+    }
+    set_order(pair, first);
+  }
+
+  const FaceCycles& cycles_;
+  const std::vector<PolycubeEdge>& edges_;
+  const std::vector<int>& pair_of_edge_;
+  std::function<double(size_t, int)> cost_;
+  std::vector<std::vector<size_t>> edges_of_pair_;
+  std::vector<Constraint> constraints_;
+  std::vector<size_t> variables_;
+  std::vector<std::vector<size_t>> checks_at_depth_;
+  std::vector<int> order_, sign_;
+  long nodes_left_ = 0;
+  double best_cost_ = 0.0;
+  std::optional<std::vector<int>> best_;
+};
 
 double edge_length(const TriMesh& surface, const PolycubeEdge& e) {
   double length = 0.0;
@@ -276,6 +452,16 @@ PolycubeEdgeOrientation orient_polycube_edges(const TriMesh& surface, const Labe
     for (int i : best_flip) order[static_cast<size_t>(i)] = -order[static_cast<size_t>(i)];
     state = evaluate_turning(cycles, edges, edge_signs(order));
   }
+  if (state.badness > 0) {
+    ExactOrientation exact(cycles, edges, pair_of_edge, pairs.size(), cost);
+    if (const std::optional<std::vector<int>> solved = exact.solve(initial, kExactRepairNodeBudget)) {
+      order = *solved;
+      state = evaluate_turning(cycles, edges, edge_signs(order));
+    } else {
+      result.proven_unrealisable = !exact.ran_out_of_budget();
+      result.exact_search_out_of_budget = exact.ran_out_of_budget();
+    }
+  }
   for (size_t i = 0; i < order.size(); ++i) result.n_pairs_flipped += order[i] != initial[i] ? 1 : 0;
   result.sign = edge_signs(order);
   result.face_turning = state.turning;
@@ -284,7 +470,37 @@ PolycubeEdgeOrientation orient_polycube_edges(const TriMesh& surface, const Labe
     if (!cycles.checkable[c]) result.face_expected_turning[c] = state.turning[c];
   result.n_bad_faces = state.n_bad_faces;
   result.n_bad_corners = state.n_bad_corners;
+  for (size_t c = 0; c < cycles.checkable.size(); ++c)
+    if (cycles.checkable[c] && state.turning[c] != cycles.expected_turning[c]) {
+      std::string walk;
+      for (const auto& loop : cycles.loops[c]) {
+        walk += " [";
+        for (const FaceStep& step : loop) {
+          const PolycubeEdge& e = edges[static_cast<size_t>(step.edge)];
+          walk += fmt::format(" {}{} (planes {}, {}; charts {}, {})", "XYZ"[e.axis],
+                              step.direction * result.sign[static_cast<size_t>(step.edge)] > 0 ? '+' : '-',
+                              e.first_plane, e.last_plane, e.charts[0], e.charts[1]);
+        }
+        walk += " ]";
+      }
+      logger().debug("edge orientation: face of chart {} (label {}) turns {} instead of {}, {} loop(s):{}", c,
+                     cycles.chart_label[c], state.turning[c], cycles.expected_turning[c], cycles.loops[c].size(), walk);
+    }
   return result;
+}
+
+PolycubeRealisability polycube_realisability(const TriMesh& surface, const Labeling& labeling) {
+  const std::vector<PolycubeEdge> edges = polycube_edges(surface, labeling);
+  int n_planes = 0;
+  for (const PolycubeEdge& e : edges) n_planes = std::max({n_planes, e.first_plane + 1, e.last_plane + 1});
+  const PolycubeEdgeOrientation o = orient_polycube_edges(surface, labeling, edges, std::vector<int>(edges.size(), 0),
+                                                          Eigen::VectorXd::Zero(n_planes));
+  PolycubeRealisability r;
+  r.realisable = o.n_bad_faces == 0 && o.n_bad_corners == 0;
+  r.unknown = o.exact_search_out_of_budget;
+  r.n_bad_faces = o.n_bad_faces;
+  r.n_bad_corners = o.n_bad_corners;
+  return r;
 }
 
 std::vector<std::array<int, 2>> polycube_face_turnings(const TriMesh& surface, const Labeling& labeling,

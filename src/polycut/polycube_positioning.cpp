@@ -173,6 +173,11 @@ PolycubePositioningResult position_polycube(const TriMesh& surface, const TetMes
     result.n_faces_misturned_after = orientation.n_bad_faces;
     result.n_corners_misturned_after = orientation.n_bad_corners;
     result.n_plane_pairs_reoriented = orientation.n_pairs_flipped;
+    result.labeling_unrealisable = orientation.proven_unrealisable;
+    if (orientation.proven_unrealisable)
+      logger().warn("the labelling is valid, but no PolyCube realises it: no order of its planes lets {} of its faces "
+                    "turn as embedded faces; the map will keep flipped triangles",
+                    orientation.n_bad_faces + orientation.n_bad_corners);
     logger().debug("positioning: edge orientation: {} faces with a wrong turning number ({} corners with two reflex "
                    "angles), {} plane pairs reversed, {} faces / {} corners left",
                    orientation.n_bad_faces_before, orientation.n_bad_corners_before, orientation.n_pairs_flipped,

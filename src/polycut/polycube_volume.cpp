@@ -133,6 +133,7 @@ PolycubeVolumeResult run_polycube_volume(const TriMesh& input_surface, const Lab
   result.n_faces_misturned = positioned.n_faces_misturned;
   result.n_faces_misturned_after = positioned.n_faces_misturned_after + positioned.n_corners_misturned_after;
   result.n_plane_pairs_reoriented = positioned.n_plane_pairs_reoriented;
+  result.labeling_unrealisable = positioned.labeling_unrealisable;
   const double diagonal = geometry::bounding_box(surface.V).diagonal();
   result.input_diagonal = diagonal;
   result.planarity_residual_rel = diagonal > 0.0 ? map.planarity_residual / diagonal : 0.0;

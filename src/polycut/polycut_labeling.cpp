@@ -9,6 +9,7 @@
 #include "polyskel/geometry/mesh_measures.h"
 #include "polyskel/geometry/subdivision.h"
 #include "polyskel/geometry/topology_report.h"
+#include "polyskel/polycut/polycube_edge_orientation.h"
 
 namespace polyskel::polycut {
 
@@ -31,6 +32,11 @@ LabelingSummary summarize_labeling(const TriMesh& mesh, const Labeling& labels,
   s.n_corners_bad_valence = analysis.n_corners_bad_valence;
   s.n_zero_length_edges = static_cast<int>(zero_length_boundaries(analysis).size());
   s.valid = analysis.valid();
+  if (s.valid) {
+    const PolycubeRealisability r = polycube_realisability(mesh, labels);
+    s.realisable = r.unknown ? "unknown" : r.realisable ? "yes" : "no";
+    s.n_unrealisable_faces = r.n_bad_faces + r.n_bad_corners;
+  }
   const Eigen::MatrixX3d N = geometry::face_normals(mesh);
   const Eigen::VectorXd A = geometry::face_areas(mesh);
   double weighted = 0.0, total = 0.0;
@@ -161,7 +167,8 @@ PolycubeLabelingResult run_pipeline(const TriMesh& input, const Labeling* start,
   }
   result.stage_seconds = times;
   if (result.flipped_orientation) result.surface.F.col(1).swap(result.surface.F.col(2));
-  result.status = result.converged ? "valid and monotone"
+  result.status = result.converged ? (result.final.realisable == "no" ? "valid and monotone, but no PolyCube realises it"
+                                                                     : "valid and monotone")
                   : !result.final.valid ? "not converged: labelling invalid (" + result.hill_climbing.stop_reason + ")"
                   : "not converged: " + defects_left(result.final) + " left (" + result.hill_climbing.stop_reason + ")";
   return result;

@@ -10,6 +10,7 @@
 #include "polyskel/core/log.h"
 #include "polyskel/geometry/mesh_measures.h"
 #include "polyskel/polycut/chart_analysis.h"
+#include "polyskel/polycut/polycube_edge_orientation.h"
 #include "polyskel/polycut/turning_points.h"
 
 namespace polyskel::polycut {
@@ -91,6 +92,10 @@ SmallChartAbsorptionStats absorb_small_charts(const TriMesh& mesh, Labeling& lab
     stats.n_candidates += is_small(analysis, area_fraction, c, options.max_faces, options.max_area_fraction) ? 1 : 0;
   if (stats.n_candidates == 0 || !analysis.valid()) return stats;  // an invalid labelling is not ours to change
   int turning_points = count_turning_points(mesh, analysis);
+  size_t zero_length_edges = zero_length_boundaries(analysis).size();
+  // An absorption may not make a realisable labelling unrealisable (fertility_FE_20k: absorbing
+  // an 8-triangle chart left a -Y face that no order of its planes turns as an embedded face).
+  const bool realisable = polycube_realisability(mesh, labels).realisable;
   // Each accepted absorption removes a chart, so this ends; candidates are re-read after each.
   std::vector<std::vector<int>> rejected;  // faces of charts already tried without success
   for (bool changed = true; changed;) {
@@ -120,12 +125,16 @@ SmallChartAbsorptionStats absorb_small_charts(const TriMesh& mesh, Labeling& lab
           if (!trial_analysis.valid()) continue;
           const int trial_turning_points = count_turning_points(mesh, trial_analysis);
           if (trial_turning_points > turning_points) continue;
+          const size_t trial_zero_length_edges = zero_length_boundaries(trial_analysis).size();
+          if (trial_zero_length_edges > zero_length_edges) continue;
+          if (realisable && !polycube_realisability(mesh, trial).realisable) continue;
           logger().debug("small charts: chart of {} triangles (label {}) and {} neighbours take label {}", faces.size(),
                          label_name(analysis.chart_label[static_cast<size_t>(chart)]), group.size() - 1, label_name(label));
           labels = std::move(trial);
           analysis = std::move(trial_analysis);
           area_fraction = chart_area_fractions(analysis, face_areas);
           turning_points = trial_turning_points;
+          zero_length_edges = trial_zero_length_edges;
           stats.n_absorbed += static_cast<int>(group.size());
           changed = true;
           break;

@@ -5,8 +5,6 @@ set(POLYCUT_VOLUME_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/polycube_deformation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/boundary_refinement.cpp
   ${CMAKE_CURRENT_LIST_DIR}/polycube_positioning.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/polycube_edge_orientation.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/detail/polycube_charts.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/deformation_engine.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/self_intersection.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/tet_untangling.cpp

@@ -80,5 +80,31 @@ TEST(PolycubeEdgeOrientation, repairs_a_mirrored_plane_pair) {
   }
 }
 
+// Every preference reversed and every plane swapped: the greedy flips may stop short of an
+// embedded orientation, the exact search may not (one exists: the shape is a PolyCube).
+TEST(PolycubeEdgeOrientation, finds_an_embedded_orientation_from_any_preference) {
+  for (const test::VolumeTestShape& shape : test::volume_test_shapes()) {
+    SCOPED_TRACE(shape.name);
+    const Labeling labeling = test::closest_axis_labeling(shape.mesh);
+    const std::vector<PolycubeEdge> edges = polycube_edges(shape.mesh, labeling);
+    std::vector<int> preferred = signs_on(edges, shape.mesh.V);
+    for (size_t e = 0; e < preferred.size(); e += 2) preferred[e] = -preferred[e];
+    const Eigen::VectorXd z = -plane_coordinates_on(edges, shape.mesh.V);
+    const PolycubeEdgeOrientation o = orient_polycube_edges(shape.mesh, labeling, edges, preferred, z);
+    expect_embedded_turnings(o);
+    EXPECT_FALSE(o.proven_unrealisable);
+  }
+}
+
+TEST(PolycubeEdgeOrientation, polycube_like_labellings_are_realisable) {
+  for (const test::VolumeTestShape& shape : test::volume_test_shapes()) {
+    SCOPED_TRACE(shape.name);
+    const PolycubeRealisability r = polycube_realisability(shape.mesh, test::closest_axis_labeling(shape.mesh));
+    EXPECT_TRUE(r.realisable);
+    EXPECT_FALSE(r.unknown);
+    EXPECT_EQ(r.n_bad_faces, 0);
+  }
+}
+
 }  // namespace
 }  // namespace polyskel::polycut

@@ -56,12 +56,29 @@ struct PolycubeEdgeOrientation {
   int n_bad_corners_before = 0;  ///< corners with more than one reflex face angle, before
   int n_bad_corners = 0;         ///< ... after
   int n_pairs_flipped = 0;       ///< plane pairs whose order the repair reversed
+  /// Set when the greedy flips leave a defect and the exact search (branch and bound over every
+  /// pair order) proves that no orientation satisfies all faces and corners: the labelling is
+  /// valid by the criteria of §2.3 yet no PolyCube realises it (fertility_libigl at c = 3).
+  bool proven_unrealisable = false;
+  bool exact_search_out_of_budget = false;  ///< the exact search ran but could not decide
 };
+
+/// Whether some orientation of a labelling's PolyCube edges turns every face as an embedded face
+/// with at most one reflex angle per corner (orient_polycube_edges without preferences).
+/// @return realisable true / false; `unknown` when the exact search ran out of its node budget.
+struct PolycubeRealisability {
+  bool realisable = false;
+  bool unknown = false;
+  int n_bad_faces = 0;    ///< faces left wrong by the best orientation found
+  int n_bad_corners = 0;  ///< corners left with two reflex angles
+};
+PolycubeRealisability polycube_realisability(const TriMesh& surface, const Labeling& labeling);
 
 /// Orients the edges: per plane pair, the length-weighted vote of `preferred_sign` (per edge, 0 =
 /// no preference) over the edges between those planes, else the order of `plane_coordinates`;
 /// then, while some face has the wrong turning number or some corner two reflex angles, the
-/// plane-pair flip that repairs most, cheapest first (cost: how far `plane_coordinates` must move).
+/// plane-pair flip that repairs most, cheapest first (cost: how far `plane_coordinates` must move);
+/// if that leaves a defect, the cheapest orientation without one by branch and bound, if any.
 /// @pre `edges` == polycube_edges(surface, labeling), preferred_sign.size() == edges.size().
 PolycubeEdgeOrientation orient_polycube_edges(const TriMesh& surface, const Labeling& labeling,
                                               const std::vector<PolycubeEdge>& edges,

@@ -65,6 +65,9 @@ struct PolycubePositioningResult {
   int n_faces_misturned_after = 0;
   int n_corners_misturned_after = 0;
   int n_plane_pairs_reoriented = 0;
+  /// No orientation of the PolyCube edges embeds every face: no PolyCube realises the labelling
+  /// (PolycubeEdgeOrientation::proven_unrealisable), the map must keep flips.
+  bool labeling_unrealisable = false;
   int n_inverted_tets_before_untangling = 0;  ///< the same right after the hard solve
   int n_flipped_faces = 0;             ///< surface triangles whose normal is not their label direction
   double normal_deviation_input_deg = 0.0;     ///< area-weighted mean angle normal vs label, input

@@ -54,6 +54,7 @@ struct PolycubeVolumeResult {
   int n_faces_misturned = 0;         ///< faces the soft solution oriented wrongly (polycube_edge_orientation.h)
   int n_faces_misturned_after = 0;   ///< ... left after the orientation repair
   int n_plane_pairs_reoriented = 0;  ///< plane pairs whose order the repair reversed
+  bool labeling_unrealisable = false;  ///< proven: no PolyCube realises the labelling (see positioning)
   double planarity_residual_rel = 0.0;   ///< max distance chart vertex - plane / input bbox diagonal
   int n_inverted_tets = 0;               ///< in polycube_tets
   int n_flipped_faces = 0;               ///< PolyCube triangles not facing their label direction

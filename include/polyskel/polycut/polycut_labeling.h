@@ -54,6 +54,12 @@ struct LabelingSummary {
   /// Boundaries whose PolyCube edge has zero length (zero_length_boundaries): valid by §2.3 and
   /// the checker, yet not embeddable; the search removes them like turning points.
   int n_zero_length_edges = 0;
+  /// Beyond §2.3: does some order of the PolyCube's planes turn every face as an embedded face,
+  /// with at most one reflex angle per corner (polycube_realisability)? "yes", "no", "unknown"
+  /// (search budget), or "not checked" on an invalid labelling. A valid "no" cannot be mapped
+  /// without flips.
+  std::string realisable = "not checked";
+  int n_unrealisable_faces = 0;  ///< faces and corners the best orientation found leaves wrong
   bool valid = false;
   double fidelity_mean_deg = 0.0;        ///< area-weighted mean angle normal/label
   double fidelity_max_deg = 0.0;

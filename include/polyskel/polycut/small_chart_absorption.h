@@ -3,8 +3,9 @@
 /// @file
 /// Absorption of tiny charts before the PolyCube (volume side of issue 3): a chart of a few
 /// triangles becomes one of its neighbours' labels when the labelling stays valid (chart_analysis.h:
-/// no opposite neighbours, >= 4 neighbours per chart, corners of valence 3) and its boundaries gain
-/// no turning point (turning_points.h). Why: the PolyCube face of such a chart is a sliver whose
+/// no opposite neighbours, >= 4 neighbours per chart, corners of valence 3), its boundaries gain
+/// no turning point (turning_points.h) and no zero-length PolyCube edge, and a labelling some
+/// PolyCube realises stays so (polycube_realisability, polycube_edge_orientation.h). Why: the PolyCube face of such a chart is a sliver whose
 /// four bounding planes the hard positioning (polycube_positioning.h) cannot always order (the
 /// chain orders read on the soft solution and on the input conflict), so it comes out mirrored
 /// and the map folds over it (bunny_loopycuts: 4-triangle charts, 53 flipped map triangles).
