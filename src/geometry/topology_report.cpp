@@ -5,30 +5,13 @@
 #include <map>
 #include <numeric>
 
+#include "polyskel/core/union_find.h"
 #include "polyskel/geometry/mesh_adjacency.h"
 #include "polyskel/geometry/mesh_measures.h"
 
 namespace polyskel::geometry {
 
 namespace {
-
-class UnionFind {
- public:
-  explicit UnionFind(int n) : parent_(static_cast<size_t>(n)) {
-    std::iota(parent_.begin(), parent_.end(), 0);
-  }
-  int find(int x) {
-    while (parent_[static_cast<size_t>(x)] != x) {
-      parent_[static_cast<size_t>(x)] = parent_[static_cast<size_t>(parent_[static_cast<size_t>(x)])];
-      x = parent_[static_cast<size_t>(x)];
-    }
-    return x;
-  }
-  void unite(int a, int b) { parent_[static_cast<size_t>(find(a))] = find(b); }
-
- private:
-  std::vector<int> parent_;
-};
 
 /// Number of fans the faces around v form, joined across the manifold edges at v.
 int count_fans(const TriMesh& mesh, const MeshAdjacency& adjacency, int v) {

@@ -16,6 +16,7 @@
 #include "detail/accurate_slices.h"
 #include "detail/solid_probe.h"
 #include "polyskel/core/error.h"
+#include "polyskel/core/union_find.h"
 #include "polyskel/geometry/topology_report.h"
 #include "polyskel/render/rasterizer.h"
 
@@ -109,22 +110,6 @@ struct PointGrid {
         for (long long z = cz - s; z <= cz + s; ++z)
           if (auto it = cells.find(key(x, y, z)); it != cells.end())
             for (int i : it->second) f(i);
-  }
-};
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(static_cast<std::size_t>(n)) { std::iota(parent.begin(), parent.end(), 0); }
-  int find(int x) {
-    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-    return x;
-  }
-  bool unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return false;
-    parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-    return true;
   }
 };
 

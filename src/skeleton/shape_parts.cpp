@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "detail/shape_parts.h"
 
+#include "polyskel/core/union_find.h"
 #include "polyskel/geometry/point_neighbours.h"
 #include "polyskel/geometry/topology_report.h"
 
@@ -24,12 +25,6 @@ PartTopology from_full_report(const TriMesh& mesh) {
   out.closed_oriented = topo.closed && topo.edge_manifold && topo.oriented;
   if (topo.closed && topo.edge_manifold && topo.vertex_manifold) out.genus = topo.genus;
   return out;
-}
-
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[static_cast<std::size_t>(x)] != x)
-    x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
-  return x;
 }
 
 }  // namespace
@@ -84,16 +79,15 @@ PartTopology part_topology(const TriMesh& mesh) {
   }
   if (fans != n_used) return out;  // a pinched vertex: the genus is not defined
   // Genus from the Euler characteristic of each component (E = half-edges / 2).
-  std::vector<int> parent(static_cast<std::size_t>(n_vertices));
-  std::iota(parent.begin(), parent.end(), 0);
+  UnionFind components(n_vertices);
   for (int f = 0; f < n_faces; ++f) {
-    parent[static_cast<std::size_t>(find_root(parent, mesh.F(f, 0)))] = find_root(parent, mesh.F(f, 1));
-    parent[static_cast<std::size_t>(find_root(parent, mesh.F(f, 1)))] = find_root(parent, mesh.F(f, 2));
+    components.unite(mesh.F(f, 0), mesh.F(f, 1));
+    components.unite(mesh.F(f, 1), mesh.F(f, 2));
   }
   std::map<int, long> twice_chi;  // root -> 2 (V - E + F); a face adds 2 - 3 (its three half-edges)
   for (int v = 0; v < n_vertices; ++v)
-    if (used[static_cast<std::size_t>(v)]) twice_chi[find_root(parent, v)] += 2;
-  for (int f = 0; f < n_faces; ++f) twice_chi[find_root(parent, mesh.F(f, 0))] -= 1;
+    if (used[static_cast<std::size_t>(v)]) twice_chi[components.find(v)] += 2;
+  for (int f = 0; f < n_faces; ++f) twice_chi[components.find(mesh.F(f, 0))] -= 1;
   out.genus = 0;
   for (const auto& [root, c2] : twice_chi) out.genus += static_cast<int>(std::max(0L, (2 - c2 / 2) / 2));
   return out;
@@ -161,20 +155,6 @@ std::vector<double> local_point_spacing(const Eigen::MatrixX3d& points, int k, d
 }
 
 namespace {
-
-struct UnionFind {
-  std::vector<int> p;
-  explicit UnionFind(int n) : p(static_cast<std::size_t>(n)) { std::iota(p.begin(), p.end(), 0); }
-  int find(int x) {
-    while (p[static_cast<std::size_t>(x)] != x) x = p[static_cast<std::size_t>(x)] = p[static_cast<std::size_t>(p[static_cast<std::size_t>(x)])];
-    return x;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) p[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-  }
-};
 
 TriMesh submesh(const TriMesh& mesh, const std::vector<int>& faces) {
   std::vector<int> map(static_cast<std::size_t>(mesh.n_vertices()), -1);

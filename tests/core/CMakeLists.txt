@@ -1,1 +1,1 @@
-polyskel_add_test(core SOURCES atomic_file_test.cpp DEPS polyskel::core)
+polyskel_add_test(core SOURCES atomic_file_test.cpp union_find_test.cpp DEPS polyskel::core)

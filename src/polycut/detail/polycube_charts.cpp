@@ -5,38 +5,18 @@
 
 #include <algorithm>
 #include <map>
-#include <numeric>
 
 #include "polyskel/core/error.h"
 #include "polyskel/core/types.h"
+#include "polyskel/core/union_find.h"
 #include "polyskel/geometry/mesh_adjacency.h"
 
 namespace polyskel::polycut::detail {
 
 namespace {
 
-class UnionFind {
- public:
-  explicit UnionFind(int n) : parent_(static_cast<size_t>(n)) { std::iota(parent_.begin(), parent_.end(), 0); }
-  int find(int x) {
-    while (parent_[static_cast<size_t>(x)] != x) {
-      parent_[static_cast<size_t>(x)] = parent_[static_cast<size_t>(parent_[static_cast<size_t>(x)])];
-      x = parent_[static_cast<size_t>(x)];
-    }
-    return x;
-  }
-  void unite(int a, int b) {  // the smaller root wins: numbering independent of visiting order
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (a < b) parent_[static_cast<size_t>(b)] = a; else parent_[static_cast<size_t>(a)] = b;
-  }
-
- private:
-  std::vector<int> parent_;
-};
-
-/// Dense renumbering of union-find roots in increasing element order.
+/// Dense renumbering of the sets in increasing element order (the representative is the smallest
+/// element of its set, so the numbering does not depend on the order of the unions).
 std::vector<int> compact_roots(UnionFind& sets, int n, int* n_groups) {
   std::vector<int> id(static_cast<size_t>(n), -1), group(static_cast<size_t>(n), -1);
   int next = 0;
