@@ -238,6 +238,7 @@ class ExactOrientation {
 
   void collect_constraints() {
     std::map<int, Constraint> corners;
+    const std::vector<int> any_sign(edges_.size(), 1);  // a turn's corner does not depend on the signs
     for (size_t c = 0; c < cycles_.loops.size(); ++c) {
       Constraint face;
       face.chart = static_cast<int>(c);
@@ -247,7 +248,7 @@ class ExactOrientation {
         for (size_t i = 0; i < loop.size(); ++i) {
           const int pair = pair_of_edge_[static_cast<size_t>(loop[i].edge)];
           if (pair >= 0) face.pairs.push_back(pair);
-          const int corner = turn_at(loop, i, uv, edges_, std::vector<int>(edges_.size(), 1)).corner;
+          const int corner = turn_at(loop, i, uv, edges_, any_sign).corner;
           Constraint& at = corners[corner];
           at.turns.push_back({c, l, i});
           for (const FaceStep& s : {loop[(i + loop.size() - 1) % loop.size()], loop[i]})
