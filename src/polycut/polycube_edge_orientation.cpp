@@ -146,9 +146,11 @@ Turn turn_at(const std::vector<FaceStep>& loop, size_t i, const std::array<int, 
           previous.direction > 0 ? e.vertices.back() : e.vertices.front()};
 }
 
-/// Quarter turns of chart c's face polygon, and how wrong they are (0 for an embeddable walk).
+/// Quarter turns of chart c's face polygon, and how wrong they are (0 for an embeddable walk);
+/// `on_turn` sees every turn of the walk.
+template <class OnTurn>
 std::pair<int, int> face_turning(const FaceCycles& cycles, size_t c, const std::vector<PolycubeEdge>& edges,
-                                 const std::vector<int>& sign) {
+                                 const std::vector<int>& sign, const OnTurn& on_turn) {
   const std::array<int, 2> uv = detail::chart_plane_axes(cycles.chart_label[c]);
   int turning = 0, reversals = 0;
   for (const std::vector<FaceStep>& loop : cycles.loops[c])
@@ -156,6 +158,7 @@ std::pair<int, int> face_turning(const FaceCycles& cycles, size_t c, const std::
       const Turn t = turn_at(loop, i, uv, edges, sign);
       turning += t.quarter;
       reversals += t.reversal ? 1 : 0;
+      on_turn(t);
     }
   const int wrong = cycles.checkable[c] ? std::abs(turning - cycles.expected_turning[c]) / 2 + 2 * reversals : 0;
   return {turning, wrong};
@@ -174,16 +177,12 @@ TurningState evaluate_turning(const FaceCycles& cycles, const std::vector<Polycu
   state.turning.assign(cycles.loops.size(), 0);
   std::map<int, int> reflex_at_corner;
   for (size_t c = 0; c < cycles.loops.size(); ++c) {
-    const auto [turning, wrong] = face_turning(cycles, c, edges, sign);
+    const auto [turning, wrong] = face_turning(cycles, c, edges, sign, [&](const Turn& t) {
+      if (t.quarter < 0) ++reflex_at_corner[t.corner];
+    });
     state.turning[c] = turning;
     state.badness += wrong;
     state.n_bad_faces += wrong > 0 ? 1 : 0;
-    const std::array<int, 2> uv = detail::chart_plane_axes(cycles.chart_label[c]);
-    for (const std::vector<FaceStep>& loop : cycles.loops[c])
-      for (size_t i = 0; i < loop.size(); ++i) {
-        const Turn t = turn_at(loop, i, uv, edges, sign);
-        if (t.quarter < 0) ++reflex_at_corner[t.corner];
-      }
   }
   for (const auto& [corner, n_reflex] : reflex_at_corner)
     if (n_reflex > 1) {
@@ -193,13 +192,13 @@ TurningState evaluate_turning(const FaceCycles& cycles, const std::vector<Polycu
   return state;
 }
 
-/// Exact repair, for when no single or double flip lowers the badness (fertility: a +X face with
-/// two holes, one loop turned the wrong way, which no flip of one or two plane pairs can turn
-/// without breaking a neighbouring face): branch and bound over the orders of the plane pairs,
+/// Exact repair, for when no single or double flip lowers the badness (fertility_FE_20k: a face
+/// left misturned that only several flips together turn right): branch and bound over the orders of the plane pairs,
 /// minimising the summed cost under the constraints that every face turns as an embedded face
 /// and no corner has two reflex angles. Depth first, pairs in an order that completes
 /// constraints early, bounded by a node budget (the problem is a constraint satisfaction
-/// problem, exponential in the worst case; fertility needs a few thousand nodes).
+/// problem, exponential in the worst case; fertility_FE_20k is solved in 16K nodes, and
+/// fertility_libigl's labelling proven unrealisable in 663).
 class ExactOrientation {
  public:
   ExactOrientation(const FaceCycles& cycles, const std::vector<PolycubeEdge>& edges, const std::vector<int>& pair_of_edge,
@@ -301,7 +300,8 @@ class ExactOrientation {
   }
 
   [[nodiscard]] bool satisfied(const Constraint& constraint) const {
-    if (constraint.chart >= 0) return face_turning(cycles_, static_cast<size_t>(constraint.chart), edges_, sign_).second == 0;
+    if (constraint.chart >= 0)
+      return face_turning(cycles_, static_cast<size_t>(constraint.chart), edges_, sign_, [](const Turn&) {}).second == 0;
     int reflex = 0;
     for (const auto& [c, l, i] : constraint.turns) {
       const std::array<int, 2> uv = detail::chart_plane_axes(cycles_.chart_label[c]);
