@@ -74,6 +74,7 @@ nlohmann::json parameters_json(const PolycubeArguments& a) {
           {"max_seconds", o.hill_climbing.max_seconds},
           {"full_thaw_every_stalls", o.hill_climbing.full_thaw_every_stalls},
           {"remove_zero_length_edges", o.remove_zero_length_edges},
+          {"remove_unrealisable_faces", o.remove_unrealisable_faces},
           {"refine_when_needed", o.refine_when_needed}};
 }
 
@@ -120,6 +121,8 @@ int run_polycube(PolycubeArguments& a) {
                              {"restarts", result.hill_climbing.n_restarts},
                              {"used_restart_strategy", result.hill_climbing.used_restart},
                              {"defects_straightened", result.hill_climbing.n_straightened},
+                             {"backward_charts_flipped", result.hill_climbing.n_flipped_charts},
+                             {"realisability_search", result.realisability_search},
                              {"stop_reason", result.hill_climbing.stop_reason}};
   report["small_charts_removed"] = result.n_small_charts_removed;
   report["boundaries_polished"] = result.n_boundaries_polished;

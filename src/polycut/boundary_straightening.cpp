@@ -32,7 +32,7 @@ struct LabelingState {
   LabelingState(const TriMesh& mesh, const geometry::MeshAdjacency& adjacency, const Labeling& labels,
                 const TurningPointOptions& options, bool zero_length_edges_are_defects)
       : analysis(analyze_charts(mesh, adjacency, labels)),
-        defects(find_labeling_defects(mesh, analysis, options, zero_length_edges_are_defects)) {}
+        defects(find_labeling_defects(mesh, analysis, options, {.zero_length_edges = zero_length_edges_are_defects})) {}
   [[nodiscard]] int n_defects() const { return defects.total(); }
   /// Is `candidate` better? Validity never lost, at most `new_charts_allowed` charts
   /// created (small charts may be absorbed by their neighbours), fewer defects.

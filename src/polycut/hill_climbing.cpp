@@ -31,7 +31,7 @@ struct Branch {
   Labeling labels;
   Eigen::Matrix<double, Eigen::Dynamic, 6> bias;
   ChartAnalysis analysis;
-  LabelingDefects defects;  ///< turning points and zero-length PolyCube edges
+  LabelingDefects defects;  ///< turning points, zero-length PolyCube edges, unembeddable faces
   int n_charts = 0;
   bool valid = false;
   [[nodiscard]] int n_defects() const { return defects.total(); }
@@ -51,6 +51,7 @@ class HillClimber {
         max_bias_(options.max_bias * bias_scale_),
         locator_(mesh, radius_),
         face_areas_(geometry::face_areas(mesh)),
+        face_normals_(geometry::face_normals(mesh)),
         mean_edge_length_(geometry::mean_edge_length(mesh)),
         allowed_(static_cast<size_t>(mesh.n_faces()), kAllLabels),
         frozen_(static_cast<size_t>(mesh.n_faces()), 0) {
@@ -74,6 +75,7 @@ class HillClimber {
     start.bias = Eigen::Matrix<double, Eigen::Dynamic, 6>::Zero(mesh_.n_faces(), 6);
     evaluate(start);
     straighten(start, allowed_, result);
+    result.n_flipped_charts += flip_backward_charts(start);
     std::vector<Branch> branches(kNumBranches, start);
     bool restart = options_.strategy == HillClimbingStrategy::Restart;
     result.used_restart = restart;
@@ -118,6 +120,7 @@ class HillClimber {
         // Every third stall releases every frozen chart: a search pinned by its own frozen
         // charts is often solved in a few dozen iterations from a fresh start (bimba: 1
         // turning point left after 600 iterations, solved in 42 restarted from there).
+        result.n_flipped_charts += flip_backward_charts(best);
         ++n_stalls_;
         result.n_thawed_charts += n_stalls_ % options_.full_thaw_every_stalls == 0 ? thaw_all() : thaw_near_defects(best);
         result.n_dissolved_charts += dissolve_charts_at_defects(best);
@@ -157,7 +160,8 @@ class HillClimber {
   void evaluate(Branch& branch) const {
     branch.analysis = analyze_charts(mesh_, adjacency_, branch.labels);
     branch.defects = find_labeling_defects(mesh_, branch.analysis, options_.turning_points,
-                                           options_.zero_length_edges_are_defects);
+                                           {.zero_length_edges = options_.zero_length_edges_are_defects,
+                                            .unrealisable_faces = options_.unrealisable_faces_are_defects});
     branch.n_charts = branch.analysis.n_charts();
     branch.valid = branch.analysis.valid();
   }
@@ -186,28 +190,27 @@ class HillClimber {
     return branch.solved();
   }
 
-  /// Biases the fidelity around every active turning point (and zero-length edge) and
-  /// re-cuts there.
+  /// Biases the fidelity around every active turning point (and zero-length edge, and corner
+  /// of an unembeddable face) and re-cuts there.
   void step(Branch& branch, int b) const {
     const int axis = kBranchAxis[static_cast<size_t>(b)];
     const double delta = kBranchSign[static_cast<size_t>(b)] * options_.bias_delta * bias_scale_;
     std::vector<int> near, region;
     std::vector<char> in_region(static_cast<size_t>(mesh_.n_faces()), 0);
-    for (const auto& boundary : branch.defects.boundaries)
-      for (int v : boundary.sites) {
-        near.clear();
-        locator_.faces_near(mesh_.vertex(v), radius_, near);
-        for (int f : near)
-          for (int l : {2 * axis, 2 * axis + 1})
-            branch.bias(f, l) = std::clamp(branch.bias(f, l) + delta, -max_bias_, max_bias_);
-        near.clear();
-        locator_.faces_near(mesh_.vertex(v), 2.0 * radius_, near);
-        for (int f : near)
-          if (!frozen_[static_cast<size_t>(f)] && !in_region[static_cast<size_t>(f)]) {
-            in_region[static_cast<size_t>(f)] = 1;
-            region.push_back(f);
-          }
-      }
+    for (int v : defect_sites(branch)) {
+      near.clear();
+      locator_.faces_near(mesh_.vertex(v), radius_, near);
+      for (int f : near)
+        for (int l : {2 * axis, 2 * axis + 1})
+          branch.bias(f, l) = std::clamp(branch.bias(f, l) + delta, -max_bias_, max_bias_);
+      near.clear();
+      locator_.faces_near(mesh_.vertex(v), 2.0 * radius_, near);
+      for (int f : near)
+        if (!frozen_[static_cast<size_t>(f)] && !in_region[static_cast<size_t>(f)]) {
+          in_region[static_cast<size_t>(f)] = 1;
+          region.push_back(f);
+        }
+    }
     std::sort(region.begin(), region.end());
     relabel_region(problem_, branch.labels, region, &branch.bias, &allowed_);
     evaluate(branch);
@@ -222,11 +225,30 @@ class HillClimber {
     }
   }
 
+  /// Every vertex the search works around: the boundaries' sites, then those of the
+  /// unembeddable faces and corners.
+  static std::vector<int> defect_sites(const Branch& branch) {
+    std::vector<int> sites;
+    for (const auto& boundary : branch.defects.boundaries) sites.insert(sites.end(), boundary.sites.begin(), boundary.sites.end());
+    sites.insert(sites.end(), branch.defects.unrealisable_sites.begin(), branch.defects.unrealisable_sites.end());
+    return sites;
+  }
+
+  /// Does chart c touch a corner of an unembeddable face or corner? (Then it is never good:
+  /// the PolyCube cannot be built around it as it is.)
+  static bool at_unrealisable_site(const Branch& branch, int c) {
+    for (int v : branch.defects.unrealisable_sites)
+      for (int d : branch.analysis.vertex_charts.row(v))
+        if (d == c) return true;
+    return false;
+  }
+
   /// Is chart c valid with all-monotone boundaries (the freezing criterion)?
   bool chart_is_good(const Branch& branch, int c) const {
     const auto& a = branch.analysis;
     const int label = a.chart_label[static_cast<size_t>(c)];
     if (a.chart_neighbours[static_cast<size_t>(c)].size() < 4) return false;
+    if (at_unrealisable_site(branch, c)) return false;
     if (is_sliver(a, c)) return false;
     for (int b : a.chart_boundaries[static_cast<size_t>(c)]) {
       const auto& boundary = a.boundaries[static_cast<size_t>(b)];
@@ -288,6 +310,35 @@ class HillClimber {
           if (!frozen_[static_cast<size_t>(g)]) allowed_[static_cast<size_t>(g)] &= ring_mask;
   }
 
+  /// Beyond the thesis: a chart whose PolyCube face is mirrored (its walk turns exactly
+  /// backwards) and whose triangles face away from its label on average (area-weighted mean
+  /// normal against the label's direction) has the wrong one of its axis' two labels: it takes
+  /// the other, kept when the labelling stays valid with fewer defects. (A labelling from
+  /// elsewhere with two sides swapped; a mirrored chart that faces its label is dissolved on a
+  /// stall instead, dissolve_charts_at_defects.) Returns how many charts were flipped.
+  int flip_backward_charts(Branch& branch) const {
+    int flipped = 0;
+    for (int c : std::vector<int>(branch.defects.mirrored_charts)) {
+      const auto& faces = branch.analysis.chart_faces[static_cast<size_t>(c)];
+      const int label = branch.analysis.chart_label[static_cast<size_t>(c)];
+      if (frozen_[static_cast<size_t>(faces.front())]) continue;
+      Vec3 normal = Vec3::Zero();
+      for (int f : faces) normal += face_areas_(f) * face_normals_.row(f).transpose();
+      if (normal.dot(label_direction(label).transpose()) >= 0.0) continue;
+      Branch trial = branch;
+      for (int f : faces) trial.labels(f) = opposite_label(label);
+      evaluate(trial);
+      if (!trial.valid || trial.n_defects() >= branch.n_defects()) continue;
+      logger().debug("hill climbing: chart {} ({} triangles) faced away from label {}: flipped, defects {} -> {}", c,
+                     faces.size(), label, branch.n_defects(), trial.n_defects());
+      branch = std::move(trial);
+      ++flipped;
+      // The charts are renumbered: the next flip is judged on the new analysis.
+      return flipped + flip_backward_charts(branch);
+    }
+    return flipped;
+  }
+
   /// Beyond the thesis: a turning point that resists biasing usually sits on a small chart
   /// squeezed between larger ones. On a stall, the smaller chart of each non-monotone
   /// boundary is dissolved into its neighbours (its label forbidden on it, a local re-cut),
@@ -307,14 +358,24 @@ class HillClimber {
       }
       ++dissolved;
     };
+    const auto size = [&](int c) { return branch.analysis.chart_faces[static_cast<size_t>(c)].size(); };
     for (size_t b = 0; b < branch.analysis.boundaries.size(); ++b) {
       if (branch.defects.boundaries[b].count == 0) continue;
       const auto& boundary = branch.analysis.boundaries[b];
-      const auto size = [&](int c) { return branch.analysis.chart_faces[static_cast<size_t>(c)].size(); };
       const int chart = size(boundary.chart_a) <= size(boundary.chart_b) ? boundary.chart_a : boundary.chart_b;
       if (done[static_cast<size_t>(chart)]) continue;
       done[static_cast<size_t>(chart)] = 1;
       if (!frozen_[static_cast<size_t>(branch.analysis.chart_faces[static_cast<size_t>(chart)].front())]) dissolve(chart);
+    }
+    // At each corner of an unembeddable face or corner, the smallest chart there (a mirrored
+    // four-sided chart is the smallest at its own corners).
+    for (int v : branch.defects.unrealisable_sites) {
+      int smallest = -1;
+      for (int c : branch.analysis.vertex_charts.row(v))
+        if (smallest < 0 || size(c) < size(smallest)) smallest = c;
+      if (smallest < 0 || done[static_cast<size_t>(smallest)]) continue;
+      done[static_cast<size_t>(smallest)] = 1;
+      if (!frozen_[static_cast<size_t>(branch.analysis.chart_faces[static_cast<size_t>(smallest)].front())]) dissolve(smallest);
     }
     // Slivers (see is_sliver) go as well: they carry no structure, only constraints.
     for (int c = 0; c < branch.analysis.n_charts(); ++c) {
@@ -358,12 +419,11 @@ class HillClimber {
   int thaw_near_defects(const Branch& branch) {
     std::vector<char> near_tp(static_cast<size_t>(mesh_.n_faces()), 0);
     std::vector<int> near;
-    for (const auto& boundary : branch.defects.boundaries)
-      for (int v : boundary.sites) {
-        near.clear();
-        locator_.faces_near(mesh_.vertex(v), 2.0 * radius_, near);
-        for (int f : near) near_tp[static_cast<size_t>(f)] = 1;
-      }
+    for (int v : defect_sites(branch)) {
+      near.clear();
+      locator_.faces_near(mesh_.vertex(v), 2.0 * radius_, near);
+      for (int f : near) near_tp[static_cast<size_t>(f)] = 1;
+    }
     std::vector<FrozenChart> kept;
     for (auto& chart : frozen_charts_) {
       const bool touches = std::any_of(chart.faces.begin(), chart.faces.end(), [&](int f) { return near_tp[static_cast<size_t>(f)] != 0; });
@@ -494,6 +554,7 @@ class HillClimber {
   double max_bias_;
   FaceLocator locator_;
   Eigen::VectorXd face_areas_;
+  Eigen::MatrixX3d face_normals_;
   double mean_edge_length_;
   std::vector<std::uint8_t> allowed_;
   std::vector<std::uint8_t> frozen_;

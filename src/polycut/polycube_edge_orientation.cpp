@@ -18,9 +18,6 @@ namespace polyskel::polycut {
 
 namespace {
 
-/// Nodes the exact orientation repair may visit (a few seconds at worst).
-constexpr long kExactRepairNodeBudget = 2'000'000;
-
 /// One PolyCube edge on a face's boundary walk: `direction` +1 when the walk (face on the left)
 /// goes from the edge's first corner to its last.
 struct FaceStep {
@@ -170,6 +167,7 @@ struct TurningState {
   int badness = 0;     ///< wrong quarter turns / 2 over all faces + extra reflex angles at corners
   int n_bad_faces = 0;
   int n_bad_corners = 0;
+  std::vector<int> bad_corners;  ///< surface vertices of the corners with two reflex angles
 };
 
 TurningState evaluate_turning(const FaceCycles& cycles, const std::vector<PolycubeEdge>& edges, const std::vector<int>& sign) {
@@ -188,8 +186,28 @@ TurningState evaluate_turning(const FaceCycles& cycles, const std::vector<Polycu
     if (n_reflex > 1) {
       state.badness += n_reflex - 1;
       ++state.n_bad_corners;
+      state.bad_corners.push_back(corner);
     }
   return state;
+}
+
+/// Where a labelling search should work on the defects `state` leaves (PolycubeEdgeOrientation::
+/// defect_sites): the corners of a wrong face whose turns move its turning number away from
+/// the embedded value (its reflex turns when it turns too little, its convex turns when too much)
+/// and where its walk doubles back, then every corner with two reflex angles. Ascending, unique.
+std::vector<int> defect_sites(const FaceCycles& cycles, const std::vector<PolycubeEdge>& edges,
+                              const std::vector<int>& sign, const TurningState& state) {
+  std::vector<int> sites = state.bad_corners;
+  for (size_t c = 0; c < cycles.loops.size(); ++c) {
+    if (!cycles.checkable[c] || state.turning[c] == cycles.expected_turning[c]) continue;
+    const int too_much = state.turning[c] > cycles.expected_turning[c] ? 1 : -1;
+    face_turning(cycles, c, edges, sign, [&](const Turn& t) {
+      if (t.reversal || t.quarter == too_much) sites.push_back(t.corner);
+    });
+  }
+  std::sort(sites.begin(), sites.end());
+  sites.erase(std::unique(sites.begin(), sites.end()), sites.end());
+  return sites;
 }
 
 /// Exact repair, for when no single or double flip lowers the badness (fertility_FE_20k: a face
@@ -342,6 +360,22 @@ class ExactOrientation {
   std::optional<std::vector<int>> best_;
 };
 
+/// PolycubeEdgeOrientation::mirrored_face_triangles.
+std::vector<int> mirrored_face_triangles(const TriMesh& surface, const detail::PolycubeCharts& charts,
+                                         const FaceCycles& cycles, const TurningState& state) {
+  std::vector<char> mirrored(cycles.loops.size(), 0);
+  for (size_t c = 0; c < cycles.loops.size(); ++c)
+    mirrored[c] = cycles.checkable[c] && cycles.expected_turning[c] != 0 && state.turning[c] == -cycles.expected_turning[c];
+  std::vector<int> triangles;
+  for (int f = 0; f < surface.n_faces(); ++f) {
+    const auto c = static_cast<size_t>(charts.chart_of_face(f));
+    if (!mirrored[c]) continue;
+    mirrored[c] = 0;  // one triangle per chart
+    triangles.push_back(f);
+  }
+  return triangles;
+}
+
 double edge_length(const TriMesh& surface, const PolycubeEdge& e) {
   double length = 0.0;
   for (size_t k = 0; k + 1 < e.vertices.size(); ++k)
@@ -370,7 +404,7 @@ std::vector<PolycubeEdge> polycube_edges(const TriMesh& surface, const Labeling&
 PolycubeEdgeOrientation orient_polycube_edges(const TriMesh& surface, const Labeling& labeling,
                                               const std::vector<PolycubeEdge>& edges,
                                               const std::vector<int>& preferred_sign,
-                                              const Eigen::VectorXd& plane_coordinates) {
+                                              const Eigen::VectorXd& plane_coordinates, long exact_node_budget) {
   const detail::PolycubeCharts charts = detail::analyse_polycube_charts(surface.F, surface.n_vertices(), labeling);
   const FaceCycles cycles = face_cycles(surface, charts, edges);
   // One unknown per unordered pair of end planes: order[pair] = +1 when the higher-numbered plane
@@ -455,7 +489,7 @@ PolycubeEdgeOrientation orient_polycube_edges(const TriMesh& surface, const Labe
   }
   if (state.badness > 0) {
     ExactOrientation exact(cycles, edges, pair_of_edge, pairs.size(), cost);
-    if (const std::optional<std::vector<int>> solved = exact.solve(initial, kExactRepairNodeBudget)) {
+    if (const std::optional<std::vector<int>> solved = exact.solve(initial, exact_node_budget)) {
       order = *solved;
       state = evaluate_turning(cycles, edges, edge_signs(order));
     } else {
@@ -471,6 +505,10 @@ PolycubeEdgeOrientation orient_polycube_edges(const TriMesh& surface, const Labe
     if (!cycles.checkable[c]) result.face_expected_turning[c] = state.turning[c];
   result.n_bad_faces = state.n_bad_faces;
   result.n_bad_corners = state.n_bad_corners;
+  for (size_t c = 0; c < cycles.checkable.size(); ++c)
+    if (cycles.checkable[c] && state.turning[c] != cycles.expected_turning[c]) result.bad_faces.push_back(static_cast<int>(c));
+  result.defect_sites = defect_sites(cycles, edges, result.sign, state);
+  result.mirrored_face_triangles = mirrored_face_triangles(surface, charts, cycles, state);
   for (size_t c = 0; c < cycles.checkable.size(); ++c)
     if (cycles.checkable[c] && state.turning[c] != cycles.expected_turning[c]) {
       std::string walk;
@@ -490,17 +528,19 @@ PolycubeEdgeOrientation orient_polycube_edges(const TriMesh& surface, const Labe
   return result;
 }
 
-PolycubeRealisability polycube_realisability(const TriMesh& surface, const Labeling& labeling) {
+PolycubeRealisability polycube_realisability(const TriMesh& surface, const Labeling& labeling, long exact_node_budget) {
   const std::vector<PolycubeEdge> edges = polycube_edges(surface, labeling);
   int n_planes = 0;
   for (const PolycubeEdge& e : edges) n_planes = std::max({n_planes, e.first_plane + 1, e.last_plane + 1});
   const PolycubeEdgeOrientation o = orient_polycube_edges(surface, labeling, edges, std::vector<int>(edges.size(), 0),
-                                                          Eigen::VectorXd::Zero(n_planes));
+                                                          Eigen::VectorXd::Zero(n_planes), exact_node_budget);
   PolycubeRealisability r;
   r.realisable = o.n_bad_faces == 0 && o.n_bad_corners == 0;
   r.unknown = o.exact_search_out_of_budget;
   r.n_bad_faces = o.n_bad_faces;
   r.n_bad_corners = o.n_bad_corners;
+  r.defect_sites = o.defect_sites;
+  r.mirrored_face_triangles = o.mirrored_face_triangles;
   return r;
 }
 

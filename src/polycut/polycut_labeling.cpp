@@ -94,6 +94,49 @@ void search_and_clean(const TriMesh& surface, const geometry::MeshAdjacency& adj
   result.final = summarize_labeling(surface, result.labels, search.turning_points);
 }
 
+/// Another hill climbing (and clean-up) from the current labels with `search`; its counts are
+/// added to the earlier search's.
+void search_again(const TriMesh& surface, const geometry::MeshAdjacency& adjacency, const PolycubeEnergy& problem,
+                  const HillClimbingOptions& search, const PolycubeLabelingOptions& options,
+                  const ProgressCallback& progress, PolycubeLabelingResult& result) {
+  const HillClimbingResult first = result.hill_climbing;
+  const Labeling start = result.labels;
+  search_and_clean(surface, adjacency, problem, start, search, options, progress, result);
+  result.hill_climbing.iterations += first.iterations;
+  result.hill_climbing.n_frozen_charts += first.n_frozen_charts;
+  result.hill_climbing.n_restarts += first.n_restarts;
+  result.hill_climbing.n_thawed_charts += first.n_thawed_charts;
+  result.hill_climbing.n_dissolved_charts += first.n_dissolved_charts;
+  result.hill_climbing.n_straightened += first.n_straightened;
+  result.hill_climbing.n_flipped_charts += first.n_flipped_charts;
+  result.hill_climbing.used_restart = result.hill_climbing.used_restart || first.used_restart;
+}
+
+bool valid_monotone_without_zero_length_edges(const LabelingSummary& s) {
+  return s.valid && s.n_turning_points == 0 && s.n_zero_length_edges == 0;
+}
+
+/// What a search that may fail changes in the result (its stage times stay: they were spent).
+struct SearchOutcome {
+  Labeling labels;
+  LabelingSummary final;
+  HillClimbingResult hill_climbing;
+  int n_small_charts_removed = 0, n_boundaries_polished = 0;
+
+  static SearchOutcome of(const PolycubeLabelingResult& r) {
+    return {r.labels, r.final, r.hill_climbing, r.n_small_charts_removed, r.n_boundaries_polished};
+  }
+  void restore(PolycubeLabelingResult& r) const {
+    const int iterations = r.hill_climbing.iterations;
+    r.labels = labels;
+    r.final = final;
+    r.hill_climbing = hill_climbing;
+    r.hill_climbing.iterations = iterations;  // the failed search's iterations were run
+    r.n_small_charts_removed = n_small_charts_removed;
+    r.n_boundaries_polished = n_boundaries_polished;
+  }
+};
+
 /// One labelling attempt on a fixed surface.
 void label_surface(const TriMesh& surface, const Labeling* start, const PolycubeLabelingOptions& options,
                    const ProgressCallback& progress, PolycubeLabelingResult& result) {
@@ -111,6 +154,7 @@ void label_surface(const TriMesh& surface, const Labeling* start, const Polycube
   result.initial = summarize_labeling(surface, labels, options.hill_climbing.turning_points);
   result.n_small_charts_removed = 0;
   result.n_boundaries_polished = 0;
+  result.realisability_search = "not needed";
 
   timer.reset();
   result.repair = repair_validity(surface, adjacency, problem, labels, {}, options.repair);
@@ -122,18 +166,27 @@ void label_surface(const TriMesh& surface, const Labeling* start, const Polycube
     logger().info("{} zero-length PolyCube edges: searching again with them as defects", result.final.n_zero_length_edges);
     HillClimbingOptions second = options.hill_climbing;
     second.zero_length_edges_are_defects = true;
-    const HillClimbingResult first = result.hill_climbing;
-    search_and_clean(surface, adjacency, problem, result.labels, second, options, progress, result);
-    result.hill_climbing.iterations += first.iterations;
-    result.hill_climbing.n_frozen_charts += first.n_frozen_charts;
-    result.hill_climbing.n_restarts += first.n_restarts;
-    result.hill_climbing.n_thawed_charts += first.n_thawed_charts;
-    result.hill_climbing.n_dissolved_charts += first.n_dissolved_charts;
-    result.hill_climbing.n_straightened += first.n_straightened;
-    result.hill_climbing.used_restart = result.hill_climbing.used_restart || first.used_restart;
+    search_again(surface, adjacency, problem, second, options, progress, result);
   }
-  result.converged =
-      result.final.valid && result.final.n_turning_points == 0 && result.final.n_zero_length_edges == 0;
+  if (options.remove_unrealisable_faces && valid_monotone_without_zero_length_edges(result.final) &&
+      (result.final.realisable == "no" || result.final.realisable == "unknown")) {
+    logger().info("valid and monotone, but no PolyCube realises it ({} faces and corners cannot be embedded): "
+                  "searching again with them as defects", result.final.n_unrealisable_faces);
+    HillClimbingOptions third = options.hill_climbing;
+    third.zero_length_edges_are_defects = true;
+    third.unrealisable_faces_are_defects = true;
+    // A cap well below the first search's: measured on the shared models, the labellings it
+    // solves are solved in its first few stalls, the others would spend minutes for nothing.
+    third.max_iterations = std::min(third.max_iterations, options.max_realisability_iterations);
+    const SearchOutcome before = SearchOutcome::of(result);
+    search_again(surface, adjacency, problem, third, options, progress, result);
+    const bool solved = valid_monotone_without_zero_length_edges(result.final) && result.final.realisable == "yes";
+    result.realisability_search = solved ? "realisable" : "not solved";
+    logger().info("third search: {} after {} iterations", solved ? "realisable" : "not solved, the second search's labelling is kept",
+                  result.hill_climbing.iterations - before.hill_climbing.iterations);
+    if (!solved) before.restore(result);
+  }
+  result.converged = valid_monotone_without_zero_length_edges(result.final);
 }
 
 PolycubeLabelingResult run_pipeline(const TriMesh& input, const Labeling* start,

@@ -70,4 +70,16 @@ inline polycut::Labeling tongue_cube_labeling(const CubeCells& cube, int n) {
   return relabel_cells(cube, 0, tongue, 2);
 }
 
+/// The closest-axis labelling of `cube` with its +X and -X sides' labels swapped. Valid by
+/// every criterion of §2.3 (the swapped sides do not touch), monotone, without zero-length
+/// edges, yet no PolyCube realises it: the top and bottom faces need the X and Z plane orders
+/// to agree, the front and back X and Y, and the swapped sides (their normals reversed) Y
+/// and Z to disagree, which no choice of three orders satisfies.
+inline polycut::Labeling swapped_x_sides_cube_labeling(const CubeCells& cube) {
+  polycut::Labeling labels = polycut::compute_closest_axis_labeling(cube.mesh);
+  for (int f = 0; f < cube.mesh.n_faces(); ++f)
+    if (labels(f) <= 1) labels(f) = 1 - labels(f);
+  return labels;
+}
+
 }  // namespace polyskel::test

@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <limits>
 
+#include "polycut/labeling_test_support.h"
 #include "polycut/volume_test_support.h"
+#include "polyskel/polycut/chart_analysis.h"
 
 namespace polyskel::polycut {
 namespace {
@@ -104,6 +106,21 @@ TEST(PolycubeEdgeOrientation, polycube_like_labellings_are_realisable) {
     EXPECT_FALSE(r.unknown);
     EXPECT_EQ(r.n_bad_faces, 0);
   }
+}
+
+TEST(PolycubeEdgeOrientation, swapped_cube_sides_are_unrealisable_at_their_corners) {
+  const test::CubeCells cube = test::cube_with_cells(6);
+  const Labeling labels = test::swapped_x_sides_cube_labeling(cube);
+  const ChartAnalysis analysis = analyze_charts(cube.mesh, geometry::build_adjacency(cube.mesh), labels);
+  ASSERT_TRUE(analysis.valid());
+  ASSERT_TRUE(zero_length_boundaries(analysis).empty());
+  const PolycubeRealisability r = polycube_realisability(cube.mesh, labels);
+  EXPECT_FALSE(r.realisable);
+  EXPECT_FALSE(r.unknown);
+  EXPECT_GT(r.n_bad_faces + r.n_bad_corners, 0);
+  ASSERT_FALSE(r.defect_sites.empty());
+  for (int v : r.defect_sites)  // every site is one of the cube's eight corners
+    EXPECT_TRUE(std::binary_search(analysis.corners.begin(), analysis.corners.end(), v)) << v;
 }
 
 }  // namespace

@@ -74,6 +74,23 @@ TEST(PolycutLabeling, hill_climbing_resolves_a_hook_with_turning_points) {
   EXPECT_GT(r.hill_climbing.iterations, 0);
 }
 
+TEST(PolycutLabeling, a_valid_monotone_labelling_no_polycube_realises_is_searched_again) {
+  const auto cube = test::cube_with_cells(6);
+  const Labeling start = test::swapped_x_sides_cube_labeling(cube);
+  PolycubeLabelingOptions without_third_search;
+  without_third_search.remove_unrealisable_faces = false;
+  const auto kept = refine_polycube_labeling(cube.mesh, start, without_third_search);
+  expect_valid_and_monotone(kept);
+  EXPECT_EQ(kept.final.realisable, "no");
+  EXPECT_EQ(kept.status, "valid and monotone, but no PolyCube realises it");
+
+  const auto r = refine_polycube_labeling(cube.mesh, start);
+  expect_valid_and_monotone(r);
+  EXPECT_EQ(r.final.realisable, "yes");
+  EXPECT_EQ(r.final.n_zero_length_edges, 0);
+  EXPECT_EQ(r.status, "valid and monotone");
+}
+
 TEST(PolycutLabeling, too_coarse_mesh_is_refined) {
   // An L-block tessellated with one quad per voxel side: its corners have no triangles to spare.
   const TriMesh coarse = test::voxel_surface({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, 1);

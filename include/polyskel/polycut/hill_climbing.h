@@ -15,7 +15,10 @@
 /// The search ends when a branch is valid with no turning point, or at the iteration or time
 /// cap with `converged = false`. Beyond the thesis, with `zero_length_edges_are_defects` a
 /// zero-length PolyCube edge counts as a defect like a turning point (labeling_defects.h):
-/// biased around, never frozen, and a labelling that has one is not solved.
+/// biased around, never frozen, and a labelling that has one is not solved; likewise, with
+/// `unrealisable_faces_are_defects`, the faces and corners no plane order embeds, at the
+/// corners that make them wrong (the charts there are never frozen, and on a stall the
+/// smallest chart at each such corner is dissolved).
 
 #include <cstdint>
 #include <string>
@@ -68,6 +71,9 @@ struct HillClimbingOptions {
   /// Off here (the thesis' search); the labelling pipeline turns it on for a second search
   /// when the first one ends on such an edge.
   bool zero_length_edges_are_defects = false;
+  /// Beyond the thesis: count the faces and corners no PolyCube can embed as defects
+  /// (labeling_defects.h), for a third search when the second ends on such a labelling.
+  bool unrealisable_faces_are_defects = false;
   /// Experimental: after each branch's re-cut, a light straightening (two-chart moves only,
   /// radius 3 and 6 edges), since the re-cut at the plain compactness reverts straightened
   /// boundaries to their wiggles.
@@ -84,6 +90,7 @@ struct HillClimbingResult {
   int n_dissolved_charts = 0;  ///< small charts at stubborn turning points merged away (auto)
   bool used_restart = false;   ///< the restartable strategy ran
   int n_straightened = 0;      ///< defects removed by boundary straightening
+  int n_flipped_charts = 0;    ///< mirrored charts facing away from their label given the other one
   std::string stop_reason;
 };
 

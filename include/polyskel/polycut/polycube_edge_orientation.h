@@ -28,6 +28,10 @@
 
 namespace polyskel::polycut {
 
+/// Nodes the exact orientation search may visit by default (a few seconds at worst; the
+/// shared models are decided within 6K).
+inline constexpr long kExactOrientationNodeBudget = 2'000'000;
+
 /// One PolyCube edge: a chart boundary chain from corner to corner.
 struct PolycubeEdge {
   std::array<int, 2> charts{};  ///< the two charts (numbered as PolycubePositioningResult::chart_label)
@@ -61,6 +65,16 @@ struct PolycubeEdgeOrientation {
   /// valid by the criteria of §2.3 yet no PolyCube realises it (fertility_libigl at c = 3).
   bool proven_unrealisable = false;
   bool exact_search_out_of_budget = false;  ///< the exact search ran but could not decide
+  std::vector<int> bad_faces;  ///< charts whose turning is still wrong, ascending
+  /// Surface vertices where a labelling search should work on what is left wrong: the corners
+  /// whose turns move each wrong face's turning number away from the embedded value (its
+  /// reflex turns when it turns too little, its convex ones when too much, and any reversal),
+  /// and the corners with two reflex angles. Ascending; empty when every face embeds.
+  std::vector<int> defect_sites;
+  /// One triangle of each chart whose face polygon turns exactly backwards (-4 x its Euler
+  /// characteristic: the walk of its mirror image), ascending: the label of its opposite side
+  /// would embed it.
+  std::vector<int> mirrored_face_triangles;
 };
 
 /// Whether some orientation of a labelling's PolyCube edges turns every face as an embedded face
@@ -71,19 +85,24 @@ struct PolycubeRealisability {
   bool unknown = false;
   int n_bad_faces = 0;    ///< faces left wrong by the best orientation found
   int n_bad_corners = 0;  ///< corners left with two reflex angles
+  std::vector<int> defect_sites;  ///< as PolycubeEdgeOrientation::defect_sites
+  std::vector<int> mirrored_face_triangles;  ///< as PolycubeEdgeOrientation::mirrored_face_triangles
 };
-PolycubeRealisability polycube_realisability(const TriMesh& surface, const Labeling& labeling);
+PolycubeRealisability polycube_realisability(const TriMesh& surface, const Labeling& labeling,
+                                             long exact_node_budget = kExactOrientationNodeBudget);
 
 /// Orients the edges: per plane pair, the length-weighted vote of `preferred_sign` (per edge, 0 =
 /// no preference) over the edges between those planes, else the order of `plane_coordinates`;
 /// then, while some face has the wrong turning number or some corner two reflex angles, the
 /// plane-pair flip that repairs most, cheapest first (cost: how far `plane_coordinates` must move);
-/// if that leaves a defect, the cheapest orientation without one by branch and bound, if any.
+/// if that leaves a defect, the cheapest orientation without one by branch and bound, if any
+/// within `exact_node_budget` nodes.
 /// @pre `edges` == polycube_edges(surface, labeling), preferred_sign.size() == edges.size().
 PolycubeEdgeOrientation orient_polycube_edges(const TriMesh& surface, const Labeling& labeling,
                                               const std::vector<PolycubeEdge>& edges,
                                               const std::vector<int>& preferred_sign,
-                                              const Eigen::VectorXd& plane_coordinates);
+                                              const Eigen::VectorXd& plane_coordinates,
+                                              long exact_node_budget = kExactOrientationNodeBudget);
 
 /// Turning numbers of the face polygons of a PolyCube whose surface vertices are `V` (rows of
 /// `surface`'s vertices; edge directions read from its corners), as in PolycubeEdgeOrientation.

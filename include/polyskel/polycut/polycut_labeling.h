@@ -32,6 +32,11 @@ struct PolycubeLabelingOptions {
   /// edge (no PolyCube realises it), search again from there counting such edges as defects
   /// (labeling_defects.h).
   bool remove_zero_length_edges = true;
+  /// Beyond the thesis: when the search ends valid, monotone and without zero-length edges but
+  /// no PolyCube realises the labelling (polycube_realisability), search a third time counting
+  /// the faces and corners that cannot be embedded as defects; kept only if it ends realisable.
+  bool remove_unrealisable_faces = true;
+  int max_realisability_iterations = 150;  ///< iteration cap of that third search
   bool refine_when_needed = true;   ///< 1-to-4 refinement when no valid labelling is found
   int max_refinements = 3;
   /// Only meshes this coarse are refined: a fine mesh that fails needs a better search, not
@@ -80,6 +85,9 @@ struct PolycubeLabelingResult {
   HillClimbingResult hill_climbing;
   int n_small_charts_removed = 0;  ///< charts dissolved after the search (SmallChartOptions)
   int n_boundaries_polished = 0;   ///< boundaries moved by polish_boundaries
+  /// The third search (remove_unrealisable_faces): "not needed", "realisable" (it found a
+  /// realisable labelling) or "not solved" (the second search's labelling is kept).
+  std::string realisability_search = "not needed";
   ValidityRepairStats repair;
   StageTimes stage_seconds;
 };
