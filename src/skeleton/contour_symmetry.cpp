@@ -309,6 +309,7 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
     const int x = floor_int(s.position.x()), y = floor_int(s.position.y());
     if (sls.contains(x, y)) sls(x, y) = std::max(sls(x, y), static_cast<float>(s.thickness_px));
   }
+  const double same_point2 = o.same_point_px * o.same_point_px;
   for (SymmetryPoint& s : result.points) {
     const double len = (s.b - s.a).norm();
     const int steps = std::max(2, static_cast<int>(std::ceil(2.0 * len)));
@@ -321,14 +322,15 @@ ContourSymmetry contour_symmetry(const render::MaskImage& mask, const render::La
       last_x = x;
       last_y = y;
       if (!sls.contains(x, y)) continue;
-      const Vector2d centre(x + 0.5, y + 0.5);
-      if ((centre - s.position).norm() > o.same_point_px &&
-          sls(x, y) > 0.0F && sls(x, y) >= o.competitor_thickness_ratio * s.thickness_px)
+      // The same tests as a plain conjunction, cheapest first: most chord pixels hold no SLS
+      // point and one sheet, so the distances are computed only where they decide.
+      const float competitor = sls(x, y);
+      if (unique && competitor > 0.0F && competitor >= o.competitor_thickness_ratio * s.thickness_px &&
+          (Vector2d(x + 0.5, y + 0.5) - s.position).squaredNorm() > same_point2)
         unique = false;
-      if (!layers.empty()) {
-        const double from_end = std::min((q - s.a).norm(), (q - s.b).norm());
-        if (from_end >= o.phi_margin_px && layers(x, y) > o.max_layers) free = false;
-      }
+      if (free && !layers.empty() && layers(x, y) > o.max_layers &&
+          std::min((q - s.a).norm(), (q - s.b).norm()) >= o.phi_margin_px)
+        free = false;
     }
     s.unique = unique;
     s.occlusion_free = free;
