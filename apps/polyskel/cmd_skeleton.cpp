@@ -143,6 +143,8 @@ void register_skeleton(CLI::App& app, const GlobalOptions& /*global*/) {
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
   command->add_flag("!--no-solid", o->naive.carve_solid, "use the visual hull only (thesis), not the mesh's solid");
+  command->add_flag("--cloud-solid", o->naive.cloud_solid,
+                    "point clouds: carve the visual hull by the solid the samples bound (off: measured mixed)");
   command->add_flag("!--no-loops", o->naive.recover_loops, "skip loop recovery (§5.1.4): output a forest");
   command->add_flag("!--no-tip-trimming", o->naive.trim_tips,
                     "keep the tips of terminal branches that lie in the zone of a node farther in");

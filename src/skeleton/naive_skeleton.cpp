@@ -242,9 +242,8 @@ class PartSkeletonizer {
     add_time("voting", t.seconds());
     t.reset();
     carve_visual_hull(pairs, grid);
-    if (!points_ && o_.carve_solid) {
-      carve_outside_solid(grid);
-    }
+    if (points_ && o_.cloud_solid) carve_outside_samples(grid);
+    if (!points_ && o_.carve_solid) carve_outside_solid(grid);
     detail::drop_small_components(grid, o_.min_component_fraction);
     count_voxels(grid);
     add_time("visual_hull", t.seconds());
@@ -539,6 +538,40 @@ class PartSkeletonizer {
         g.votes[i] = g.views[i] = 0;
       }
     }
+  }
+
+  // A cloud's samples are opaque points of a closed surface (§5.1.5 renders them as such): the
+  // solid they bound is the closing of their voxels by the reach of a sampling gap, with the
+  // cavity it encloses (detail::sampled_solid). Hull voxels outside it are dropped, as the
+  // mesh's parity test drops them, so the hull's extra volume in concavities (§5.1.7) carries no
+  // branch. The reach is hole_scale / 2 spacings (the gaps the silhouettes' hole filling treats
+  // as sampling gaps) plus half a voxel diagonal (a sample lies anywhere in its voxel). When the
+  // exterior got in (a scan hole wider than the reach: nothing is enclosed but the shell), the
+  // visual hull alone is kept (a leak leaves a hollow shell: under 1/20 of the kept voxels lie
+  // in a cavity; 0.2-0.6 on closed sampled shapes, < 0.001 on the leaking shared scans).
+  // Off by default (cloud_solid): measured mixed, docs/skeleton.md session 8.
+  void carve_outside_samples(detail::VoxelGrid& g) const {
+    std::vector<std::uint8_t> samples(g.size(), 0);
+    for (Eigen::Index i = 0; i < local_.V.rows(); ++i) {
+      const std::int64_t v = g.locate(local_.V.row(i).transpose());
+      if (v >= 0) samples[static_cast<std::size_t>(v)] = 1;
+    }
+    const double reach = 0.5 * o_.hole_scale * spacing_ / g.h + 0.5 * std::sqrt(3.0);
+    const detail::SampledSolid sampled = detail::sampled_solid(g, samples, reach);
+    const std::vector<std::uint8_t>& solid = sampled.solid;
+    std::size_t hull = 0, kept = 0;
+    for (std::size_t i = 0; i < g.size(); ++i) {
+      hull += g.hull[i];
+      kept += g.hull[i] && solid[i];
+    }
+    logger().debug("naive skeleton: cloud solid reach {:.2f} voxels, {} of {} hull voxels kept, cavity {} voxels",
+                   reach, kept, hull, sampled.cavity);
+    if (kept == 0 || 20 * sampled.cavity < kept) return;
+    for (std::size_t i = 0; i < g.size(); ++i)
+      if (!solid[i]) {
+        g.hull[i] = 0;
+        g.votes[i] = g.views[i] = 0;
+      }
   }
 
   // Voxels the surface passes through: every triangle sampled at most half a voxel apart, so a

@@ -216,22 +216,23 @@ Forest org_forest(const VoxelGrid& g, const std::vector<std::uint8_t>& strong, c
   return forest;
 }
 
-// Squared Euclidean distance (in voxels) from every voxel centre to the nearest centre of a voxel
-// outside the hull (outside the grid counts as outside): separable exact EDT [Felzenszwalb-
-// Huttenlocher], one 1D lower-envelope pass per axis.
-std::vector<float> hull_distance2(const VoxelGrid& g) {
+}  // namespace
+
+std::vector<float> squared_distance_to(const VoxelGrid& g, const std::vector<std::uint8_t>& source,
+                                       bool border_is_source) {
   const std::size_t N = g.size();
   constexpr float kInf = 1e20f;
   std::vector<float> d(N);
-  for (std::size_t i = 0; i < N; ++i) d[i] = g.hull[i] ? kInf : 0.0f;
+  for (std::size_t i = 0; i < N; ++i) d[i] = source[i] ? 0.0f : kInf;
+  const float pad = border_is_source ? 0.0f : kInf;
   const auto pass = [&](int n, int lines, const auto& index_of) {
     tbb::parallel_for(0, lines, [&](int line) {
-      // Padded by one outside sample at each end (the grid's exterior).
+      // Padded by one sample at each end: the grid's exterior (a source or not).
       std::vector<float> f(static_cast<std::size_t>(n) + 2), out(static_cast<std::size_t>(n));
       std::vector<int> v(static_cast<std::size_t>(n) + 2);
       std::vector<float> z(static_cast<std::size_t>(n) + 3);
-      f[0] = 0.0f;
-      f[static_cast<std::size_t>(n) + 1] = 0.0f;
+      f[0] = pad;
+      f[static_cast<std::size_t>(n) + 1] = pad;
       for (int q = 0; q < n; ++q) f[static_cast<std::size_t>(q) + 1] = d[index_of(line, q)];
       int k = 0;
       v[0] = 0;
@@ -269,6 +270,16 @@ std::vector<float> hull_distance2(const VoxelGrid& g) {
   pass(g.ny, g.nx * g.nz, [&](int line, int q) { return idx(line % g.nx, q, line / g.nx); });
   pass(g.nz, g.nx * g.ny, [&](int line, int q) { return idx(line % g.nx, line / g.nx, q); });
   return d;
+}
+
+namespace {
+
+// Squared distance (in voxels) from every voxel centre to the nearest centre of a voxel outside
+// the hull (outside the grid counts as outside).
+std::vector<float> hull_distance2(const VoxelGrid& g) {
+  std::vector<std::uint8_t> outside(g.size());
+  for (std::size_t i = 0; i < g.size(); ++i) outside[i] = g.hull[i] ? 0 : 1;
+  return squared_distance_to(g, outside, true);
 }
 
 WorkGraph tree_graph(const VoxelGrid& g, const Forest& forest, const std::vector<std::uint8_t>& strong,
@@ -760,6 +771,47 @@ std::vector<std::uint8_t> keep_connected_surface(const VoxelGrid& g, const std::
     });
   }
   return keep;
+}
+
+SampledSolid sampled_solid(const VoxelGrid& g, const std::vector<std::uint8_t>& samples, double reach) {
+  const std::size_t N = g.size();
+  const auto reach2 = static_cast<float>(reach * reach);
+  const std::vector<float> to_samples = squared_distance_to(g, samples, false);
+  // The exterior: 6-connected flood from the grid's border through voxels beyond the samples' reach.
+  std::vector<std::uint8_t> exterior(N, 0);
+  std::vector<std::int64_t> stack;
+  const auto enter = [&](std::int64_t i) {
+    const auto u = static_cast<std::size_t>(i);
+    if (exterior[u] || to_samples[u] <= reach2) return;
+    exterior[u] = 1;
+    stack.push_back(i);
+  };
+  for (int z = 0; z < g.nz; ++z)
+    for (int y = 0; y < g.ny; ++y)
+      for (int x = 0; x < g.nx; ++x)
+        if (x == 0 || y == 0 || z == 0 || x == g.nx - 1 || y == g.ny - 1 || z == g.nz - 1) enter(g.index(x, y, z));
+  while (!stack.empty()) {
+    const std::int64_t i = stack.back();
+    stack.pop_back();
+    const int x = static_cast<int>(i % g.nx), y = static_cast<int>((i / g.nx) % g.ny),
+              z = static_cast<int>(i / (static_cast<std::int64_t>(g.nx) * g.ny));
+    if (x > 0) enter(i - 1);
+    if (x + 1 < g.nx) enter(i + 1);
+    if (y > 0) enter(i - g.nx);
+    if (y + 1 < g.ny) enter(i + g.nx);
+    if (z > 0) enter(i - static_cast<std::int64_t>(g.nx) * g.ny);
+    if (z + 1 < g.nz) enter(i + static_cast<std::int64_t>(g.nx) * g.ny);
+  }
+  // Undo the dilation: every voxel within the reach of the exterior is outside, the rest (the
+  // sample voxels among them, each farther than the reach from the exterior) is the solid.
+  const std::vector<float> to_exterior = squared_distance_to(g, exterior, true);
+  SampledSolid out;
+  out.solid.resize(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    out.solid[i] = to_exterior[i] > reach2 ? 1 : 0;
+    out.cavity += !exterior[i] && to_samples[i] > reach2 ? 1 : 0;
+  }
+  return out;
 }
 
 int drop_small_components(VoxelGrid& g, double min_fraction) {

@@ -12,6 +12,7 @@
 #include "polyskel/geometry/topology_report.h"
 #include "polyskel/skeleton/perceptual_skeleton.h"
 #include "skeleton/detail/shape_parts.h"
+#include "skeleton/detail/voxel_topology.h"
 #include "support/shapes.h"
 
 namespace polyskel::skeleton {
@@ -218,6 +219,63 @@ TEST(NaiveSkeleton, point_cloud_of_a_torus_has_one_loop) {
   const auto s = compute_stats(result.graph);
   EXPECT_EQ(s.components, 1);
   EXPECT_EQ(s.loops, 1);
+}
+
+// Area-uniform random samples of a torus around the z axis (rejection on the area element).
+Eigen::MatrixX3d torus_samples(double R, double r, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI), unit(0.0, 1.0);
+  Eigen::MatrixX3d P(n, 3);
+  for (int i = 0; i < n;) {
+    const double u = angle(rng), v = angle(rng);
+    if (unit(rng) * (R + r) > R + r * std::cos(v)) continue;
+    P.row(i++) = Eigen::RowVector3d((R + r * std::cos(v)) * std::cos(u), (R + r * std::cos(v)) * std::sin(u), r * std::sin(v));
+  }
+  return P;
+}
+
+TEST(SampledSolid, a_sampled_sphere_encloses_its_ball_unless_a_hole_lets_the_outside_in) {
+  detail::VoxelGrid g;
+  g.allocate(40, 40, 40);
+  const Vec3 centre(20, 20, 20);
+  constexpr double radius = 12.0;
+  const auto sample = [&](bool with_hole) {
+    std::vector<std::uint8_t> samples(g.size(), 0);
+    constexpr int n = 2500;  // about one sample per 0.8 voxel^2
+    for (int k = 0; k < n; ++k) {  // Fibonacci sphere
+      const double z = 1.0 - 2.0 * (k + 0.5) / n, phi = k * M_PI * (3.0 - std::sqrt(5.0));
+      const Vec3 d(std::sqrt(1.0 - z * z) * std::cos(phi), std::sqrt(1.0 - z * z) * std::sin(phi), z);
+      if (with_hole && d.z() > 0.8) continue;  // a cap of radius 7 voxels removed
+      samples[static_cast<std::size_t>(g.locate(centre + radius * d))] = 1;
+    }
+    return samples;
+  };
+  const auto closed = detail::sampled_solid(g, sample(false), 2.0);
+  EXPECT_GT(closed.cavity, 0u);
+  const auto solid_at = [&](const detail::SampledSolid& s, const Vec3& p) { return s.solid[static_cast<std::size_t>(g.locate(p))] != 0; };
+  EXPECT_TRUE(solid_at(closed, centre));
+  EXPECT_TRUE(solid_at(closed, centre + Vec3(0, 10.5, 0)));
+  EXPECT_FALSE(solid_at(closed, centre + Vec3(0, 0, 15.5)));
+  EXPECT_FALSE(solid_at(closed, Vec3(0.5, 0.5, 0.5)));
+  const auto open = detail::sampled_solid(g, sample(true), 2.0);
+  EXPECT_EQ(open.cavity, 0u);
+  EXPECT_FALSE(solid_at(open, centre));
+}
+
+TEST(NaiveSkeleton, sparse_point_cloud_of_a_torus_keeps_its_loop_inside_the_tube) {
+  constexpr double R = 1.0, r = 0.35;
+  TriMesh cloud;
+  cloud.V = torus_samples(R, r, 1500, 7);
+  NaiveSkeletonOptions o = test_options();
+  o.cloud_solid = true;
+  const auto result = compute_naive_skeleton(cloud, o);
+  const auto s = compute_stats(result.graph);
+  EXPECT_EQ(s.components, 1);
+  EXPECT_EQ(s.loops, 1);
+  for (int i = 0; i < result.graph.n_nodes(); ++i) {
+    const Vec3 p = result.graph.node(i);
+    EXPECT_LT(std::hypot(std::hypot(p.x(), p.y()) - R, p.z()), r);  // inside the tube
+  }
 }
 
 TEST(NaiveSkeleton, same_result_with_one_and_two_threads) {

@@ -140,6 +140,13 @@ struct NaiveSkeletonOptions {
   /// picks (the hooves of the decimated horse). Not in the thesis.
   bool trim_tips = true;
   bool carve_solid = true;       ///< meshes: drop hull voxels outside the solid (see above)
+  /// Point clouds: drop hull voxels outside the solid the samples bound, the closing of their
+  /// voxels by hole_scale / 2 spacings plus the cavity it encloses (the samples are opaque points
+  /// of a closed surface; the analogue of carve_solid). Kept off when the closing does not
+  /// enclose a cavity (a scan hole). Not in the thesis. Off by default: measured mixed (right
+  /// inside fractions on closed uniform clouds, but the closing fills tunnels narrower than
+  /// its reach, e.g. kitten_cgal loses its loop; docs/skeleton.md, session 8).
+  bool cloud_solid = false;
   SmoothingOptions smoothing;    ///< final Laplacian smoothing (§5.1.4)
   bool split_parts = true;       ///< skeletonize each connected part on its own (see above)
   void validate() const;         ///< @throws InvalidInputError naming the field

@@ -105,6 +105,27 @@ int drop_small_components(VoxelGrid& grid, double min_fraction);
 std::vector<std::uint8_t> keep_connected_surface(const VoxelGrid& grid, const std::vector<std::uint8_t>& solid,
                                                  const std::vector<std::uint8_t>& surface);
 
+/// Squared Euclidean distance (in voxels) from every voxel centre to the nearest centre of a
+/// `source` voxel; the grid's exterior counts as a source when `border_is_source`. Separable
+/// exact EDT [Felzenszwalb-Huttenlocher], one 1D lower-envelope pass per axis.
+std::vector<float> squared_distance_to(const VoxelGrid& grid, const std::vector<std::uint8_t>& source,
+                                       bool border_is_source);
+
+/// The solid bounded by a sampled closed surface, the analogue of a mesh's parity test for a
+/// point cloud: `samples` marks the voxels that contain a sample. Voxels farther than `reach`
+/// (voxels) from every sample voxel and 6-connected to the grid's border are the exterior
+/// (gaps between samples narrower than 2 * reach do not let it through: a 26-connected shell
+/// separates 6-connected space); the solid is every voxel farther than `reach` from the
+/// exterior: a morphological closing of the samples by a ball of radius `reach`, with the
+/// cavities it encloses. Sample voxels always belong to it. A gap wider than 2 * reach (a scan
+/// hole) lets the exterior in and leaves only the closed shell: then `cavity`, the voxels beyond
+/// the reach that the exterior did not get to, is 0.
+struct SampledSolid {
+  std::vector<std::uint8_t> solid;
+  std::size_t cavity = 0;
+};
+SampledSolid sampled_solid(const VoxelGrid& grid, const std::vector<std::uint8_t>& samples, double reach);
+
 /// Caps each node's radius (Eq. 5.5's minimum of silhouette thicknesses, which overlapping parts
 /// inflate in every view that does not separate them) by the node's distance to the boundary of
 /// the voxel set it lies in: a maximal ball cannot leave the (carved) visual hull.
