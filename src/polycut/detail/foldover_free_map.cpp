@@ -165,6 +165,7 @@ class MapEnergy {
     std::stable_sort(gather_order_.begin(), gather_order_.end(), [&](int i, int j) {
       return position_of_entry_[static_cast<size_t>(i)] < position_of_entry_[static_cast<size_t>(j)];
     });
+    group_gather_by_vertex();
   }
 
   [[nodiscard]] int n_free() const { return static_cast<int>(entries_.size()); }
@@ -205,11 +206,24 @@ class MapEnergy {
     if (gradient) {
       gradient->resize(n_free());
       const double* corner_gradients = gradient_.data()->data();
-      tbb::parallel_for(0, n_free(), [&](int rank) {
-        const int i = gather_order_[static_cast<size_t>(rank)];
+      tbb::parallel_for(0, static_cast<int>(gather_units_.size()), [&](int unit) {
+        const auto [i, n_axes] = gather_units_[static_cast<size_t>(unit)];
+        const int first = slot_offsets_[static_cast<size_t>(i)], last = slot_offsets_[static_cast<size_t>(i) + 1];
+        if (n_axes == 3) {  // the same sums as three single entries, in the same order
+          double sum_x = 0.0, sum_y = 0.0, sum_z = 0.0;
+          for (int k = first; k < last; ++k) {
+            const double* corner = corner_gradients + slots_[static_cast<size_t>(k)];
+            sum_x += corner[0];
+            sum_y += corner[1];
+            sum_z += corner[2];
+          }
+          (*gradient)(i) = sum_x;
+          (*gradient)(i + 1) = sum_y;
+          (*gradient)(i + 2) = sum_z;
+          return;
+        }
         double sum = 0.0;
-        for (int k = slot_offsets_[static_cast<size_t>(i)]; k < slot_offsets_[static_cast<size_t>(i) + 1]; ++k)
-          sum += corner_gradients[slots_[static_cast<size_t>(k)]];
+        for (int k = first; k < last; ++k) sum += corner_gradients[slots_[static_cast<size_t>(k)]];
         (*gradient)(i) = sum;
       });
     }
@@ -218,6 +232,31 @@ class MapEnergy {
   [[nodiscard]] int n_evaluations() const { return n_evaluations_; }
 
  private:
+  /// The gather's units in gather order: a vertex whose three axes are free entries i, i + 1,
+  /// i + 2 with the same simplex corners (each axis' slot the one after the previous axis') is
+  /// summed in one pass over its slots, reading each corner's gradient as three adjacent values
+  /// (the volume map and the hex smoothing: one index list read instead of three); any other
+  /// entry alone.
+  void group_gather_by_vertex() {
+    auto slots_follow = [&](int i, int a) {
+      const int first = slot_offsets_[static_cast<size_t>(i)], n = slot_offsets_[static_cast<size_t>(i) + 1] - first;
+      const int other = slot_offsets_[static_cast<size_t>(i + a)];
+      if (slot_offsets_[static_cast<size_t>(i + a) + 1] - other != n) return false;
+      for (int k = 0; k < n; ++k)
+        if (slots_[static_cast<size_t>(other + k)] != slots_[static_cast<size_t>(first + k)] + a) return false;
+      return true;
+    };
+    for (size_t rank = 0; rank < gather_order_.size();) {
+      const int i = gather_order_[rank];
+      const int p = position_of_entry_[static_cast<size_t>(i)];
+      const bool triple = p >= 0 && p % 3 == 0 && rank + 2 < gather_order_.size() && gather_order_[rank + 1] == i + 1 &&
+                          gather_order_[rank + 2] == i + 2 && position_of_entry_[static_cast<size_t>(i) + 1] == p + 1 &&
+                          position_of_entry_[static_cast<size_t>(i) + 2] == p + 2 && slots_follow(i, 1) && slots_follow(i, 2);
+      gather_units_.emplace_back(i, triple ? 3 : 1);
+      rank += triple ? 3 : 1;
+    }
+  }
+
   [[nodiscard]] Matrix jacobian(const MapSimplex<D>& simplex) const {
     Matrix E;
     const double* x0 = &positions_[3 * static_cast<size_t>(simplex.vertices[0])];
@@ -267,6 +306,7 @@ class MapEnergy {
   std::vector<CornerGradients> gradient_;
   std::vector<int> slot_offsets_, slots_;
   std::vector<int> gather_order_;  // entries by local vertex, then axis
+  std::vector<std::pair<int, int>> gather_units_;  // (first entry, 1 or 3 axes), in gather order
   int n_evaluations_ = 0;
 };
 
