@@ -98,5 +98,36 @@ TEST(FoldoverFreeMap, result_does_not_depend_on_the_order_of_the_simplices) {
   EXPECT_TRUE(X_in_order == X_shuffled);  // the energy sorts them along a space-filling curve
 }
 
+TEST(FoldoverFreeMap, vertices_with_some_axes_fixed_move_along_the_others_only) {
+  // Every other interior vertex may move in x and y only: the gradient of an energy mixing
+  // vertices with three free axes (gathered together) and with fewer (gathered one by one).
+  TangledGrid grid = tangled_grid(5, {{2, 2, 2}});
+  std::vector<char> partial(static_cast<size_t>(grid.X.rows()), 0);
+  for (Eigen::Index v = 1; v < grid.X.rows(); v += 2)  // odd i (6 vertices a row); the pushed one has i = 2
+    if (grid.free_mask(v, 0) != 0) {
+      grid.free_mask(v, 2) = 0;
+      partial[static_cast<size_t>(v)] = 1;
+    }
+  ASSERT_GT(std::count(partial.begin(), partial.end(), 1), 0);
+  Eigen::MatrixX3d X = grid.X;
+  const FoldoverFreeStats stats =
+      optimise_foldover_free<3>(grid.tets, grid.free_mask, X, MapEnergyOptions{.theta = 0.5, .max_lbfgs_iterations = 100});
+  EXPECT_EQ(stats.n_inverted_after, 0);
+  EXPECT_EQ(n_inverted(grid.tets, X), 0);
+  // The untangled grid is the minimum (J = I: shape 3, volume 2 per unit weight, theta 0.5), and
+  // every vertex can go back to it.
+  double weight = 0.0;
+  for (const MapSimplex<3>& t : grid.tets) weight += t.weight;
+  EXPECT_LT(stats.energy_after, 1.001 * 2.5 * weight);
+  for (Eigen::Index v = 0; v < grid.X.rows(); ++v) {
+    if (grid.free_mask(v, 0) == 0) {
+      EXPECT_EQ(X.row(v), grid.X.row(v));
+    }
+    if (partial[static_cast<size_t>(v)] != 0) {
+      EXPECT_EQ(X(v, 2), grid.X(v, 2));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace polyskel::polycut::detail
