@@ -2,13 +2,14 @@
 // Re-runs the hex stages of PolyCut (quantisation, hex mesh, smoothing, metrics) on a stored map,
 // so the hex side can be measured without recomputing tets, positioning and the map (minutes on
 // the larger models).
-//   polycut_hex_stages map MESH LABELS CACHE   labelling as `polyskel polycube --labeling`, then the
+//   polycut_hex_stages map MESH LABELS CACHE [KEY=VALUE...]  labelling as `polyskel polycube --labeling`, then the
 //                                              volume half up to the map; stores it in CACHE
 //   polycut_hex_stages hex CACHE OUTDIR [KEY=VALUE...]
 //                                              hex stages on CACHE; writes OUTDIR/hex.mesh (and
 //                                              grid.mesh: the same hexes in grid units) and prints one JSON line (SJ, inverted hexes, Hausdorff,
 //                                              moves kept by the smoothing passes); POLYSKEL_DEBUG=1 logs each pass
-// KEY: hex_count, padding, slide_reach, sweeps, threshold, worst_reach, fidelity, rings, quality, no_sliding (=1).
+// KEY: hex_count, padding, slide_reach, sweeps, threshold, worst_reach, fidelity, rings, quality, no_sliding (=1),
+// search_rounds, surface_theta (the surface map improvement's area weight; map mode takes KEY=VALUE after CACHE too).
 #include <fmt/core.h>
 
 #include <cstdint>
@@ -93,6 +94,8 @@ void apply_option(polycut::PolycubeVolumeOptions& o, const std::string& key, dou
   else if (key == "rings") o.hex_smoothing.rings = static_cast<int>(value);
   else if (key == "quality") o.hex_smoothing.quality_threshold = value;
   else if (key == "no_sliding") o.hex_smoothing.slide_boundary = value == 0.0;
+  else if (key == "surface_theta") o.surface_map.surface_energy.theta = value;
+  else if (key == "search_rounds") o.hex_smoothing.search_rounds = static_cast<int>(value);
   else throw InvalidInputError("unknown option " + key);
 }
 
@@ -100,11 +103,16 @@ int run(int argc, char** argv) {
   // The smoothing passes report what they did at debug level (moves kept per pass).
   if (std::getenv("POLYSKEL_DEBUG") != nullptr) set_log_level(spdlog::level::debug);
   const std::string mode = argc > 1 ? argv[1] : "";
-  if (mode == "map" && argc == 5) {
+  if (mode == "map" && argc >= 5) {
     const TriMesh mesh = io::read_mesh(argv[2]);
     const auto labels = io::read_labels(argv[3], mesh.n_faces());
     const auto labelled = polycut::refine_polycube_labeling(mesh, labels, {});
     polycut::PolycubeVolumeOptions options;
+    for (int i = 5; i < argc; ++i) {
+      const std::string arg = argv[i];
+      const size_t eq = arg.find('=');
+      apply_option(options, arg.substr(0, eq), std::stod(arg.substr(eq + 1)));
+    }
     options.build_hex_mesh = false;
     store_map(polycut::run_polycube_volume(labelled.surface, labelled.labels, options), argv[4]);
     return 0;

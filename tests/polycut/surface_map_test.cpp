@@ -51,6 +51,24 @@ TEST(SurfaceMap, improvement_lowers_the_distortion_and_keeps_the_map_flip_free) 
   EXPECT_LE(improved.planarity_residual, kPlanarityTolerance * geometry::bounding_box(shape.mesh.V).diagonal());
 }
 
+/// The area term of the improvement (theta 0.5, as for the volume) spreads the PolyCube area like
+/// the input's, which is what gives curved parts their share of the uniform hex grid: on the
+/// rounded box its area distortion is below that of the shape-dominant energy (theta 0.1).
+TEST(SurfaceMap, balanced_energy_keeps_the_area_closer_than_the_shape_dominant_one) {
+  const test::VolumeTestShape shape = test::volume_test_shapes()[4];
+  const Labeling labeling = test::closest_axis_labeling(shape.mesh);
+  const TetMeshingResult volume = tetrahedralize_interior(shape.mesh);
+  const PolycubePositioningResult positioned = position_polycube(shape.mesh, volume, labeling);
+  SurfaceMapOptions shape_dominant;
+  shape_dominant.surface_energy.theta = 0.1;
+  const SurfaceMapResult conformal = map_to_polycube(shape.mesh, volume, labeling, positioned, shape_dominant);
+  const SurfaceMapResult balanced = map_to_polycube(shape.mesh, volume, labeling, positioned);
+  EXPECT_EQ(balanced.n_flipped_faces, 0);
+  const MapDistortion a = map_distortion(shape.mesh, conformal.V.topRows(shape.mesh.n_vertices()));
+  const MapDistortion b = map_distortion(shape.mesh, balanced.V.topRows(shape.mesh.n_vertices()));
+  EXPECT_LT(b.area, a.area);
+}
+
 INSTANTIATE_TEST_SUITE_P(Shapes, SurfaceMapOnShape, ::testing::Range(0, 5),
                          [](const ::testing::TestParamInfo<int>& param_info) {
                            return test::volume_test_shapes()[static_cast<size_t>(param_info.param)].name;

@@ -28,8 +28,13 @@ struct SurfaceMapOptions {
   /// Chart-boundary vertices slide along their PolyCube edge during the improvement (§2.5:
   /// "vertices ... are allowed to slide"); corners stay.
   bool slide_on_edges = true;
-  /// Surface: shape (conformal) term dominant, as for parameterisations.
-  MapEnergyOptions surface_energy{.theta = 0.1};
+  /// Surface: shape and area terms balanced, as for the volume. The hex grid is uniform on the
+  /// PolyCube, so the quads a part of the input gets follow the map's area: with the shape term
+  /// dominant (theta 0.1) curved tips and thin parts shrink on the PolyCube, are covered by few
+  /// large quads and their chords leave the input (spot's horns: Hausdorff 1.53% -> 0.96%,
+  /// rocker arm 1.09% -> 0.61%; measured in docs/polycut_volume.md, session 8). Table 2.1 weighs
+  /// angle and area distortion alike.
+  MapEnergyOptions surface_energy{.theta = 0.5};
   /// First, the folds of the initial embedding are untangled alone (the rest stays), with
   /// more patience: bimba (c = 4) needs 136 eps updates, with long stretches where the number of
   /// flips does not fall while the smallest determinant still grows. Ours.
