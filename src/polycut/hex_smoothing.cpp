@@ -25,6 +25,7 @@ void HexSmoothingOptions::validate() const {
   if (slide_rounds < 1) throw InvalidInputError("HexSmoothingOptions.slide_rounds must be >= 1");
   if (!(slide_reach >= 0.0)) throw InvalidInputError("HexSmoothingOptions.slide_reach must be >= 0");
   if (worst_hex_sweeps < 0) throw InvalidInputError("HexSmoothingOptions.worst_hex_sweeps must be >= 0");
+  if (search_rounds < 1) throw InvalidInputError("HexSmoothingOptions.search_rounds must be >= 1");
   if (!(worst_hex_reach >= 0.0)) throw InvalidInputError("HexSmoothingOptions.worst_hex_reach must be >= 0");
   if (!(fidelity_tolerance >= 0.0)) throw InvalidInputError("HexSmoothingOptions.fidelity_tolerance must be >= 0");
 }
@@ -570,23 +571,29 @@ HexSmoothingStats smooth(HexMesh& hexes, const QuadMatrix& boundary_quads, const
     for (Slider& slider : sliders)
       slider.reach = std::max(slider.reach, options.worst_hex_reach * initial_mean_edge[static_cast<size_t>(slider.vertex)]);
   }
-  if (smoothing && options.worst_hex_sweeps > 0) {
-    if (projection) update_frames(*projection, sliders, hexes.V, frames);  // at the final positions
-    if (fidelity)  // the corners on a crease join, in their tangent planes, guarded strictly
-      for (const Slider& s : sliders)
-        if (s.strict_fidelity) local_mask.row(s.vertex) << 1, 1, 0;
-    // Each move raises the smallest scaled Jacobian of the vertex's hexes, so the mesh minimum
-    // never drops; kept unless it inverts more corners (possible only around inverted hexes).
-    stats.n_worst_hex_moves =
-        raise_worst_hexes(hexes, frames, local_mask, sliders, projection.get(), fidelity.get(), tolerance, options);
-    logger().debug("hex smoothing: {} moves raising the worst hexes", stats.n_worst_hex_moves);
-    keep_the_better(hexes, best);
-  }
-  if (fidelity) {
-    stats.n_fidelity_moves =
-        reduce_boundary_deviation(hexes, boundary_quads, all_sliders, *projection, *fidelity, tolerance, options);
-    logger().debug("hex smoothing: {} moves bringing the hex boundary closer to the input", stats.n_fidelity_moves);
-    keep_the_better(hexes, best);
+  const bool search = smoothing && options.worst_hex_sweeps > 0;
+  if (search && fidelity)  // the corners on a crease join, in their tangent planes, guarded strictly
+    for (const Slider& s : sliders)
+      if (s.strict_fidelity) local_mask.row(s.vertex) << 1, 1, 0;
+  // The search and the fidelity pass alternate: the fidelity pass leaves the hexes it moved at
+  // its floor and the search, restarted from there (frames and steps at the new positions),
+  // raises them again and often the minimum with them.
+  for (int round = 0; round < options.search_rounds; ++round) {
+    if (search) {
+      if (projection) update_frames(*projection, sliders, hexes.V, frames);  // at the current positions
+      // Each move raises the smallest scaled Jacobian of the vertex's hexes, so the mesh minimum
+      // never drops; kept unless it inverts more corners (possible only around inverted hexes).
+      const int n = raise_worst_hexes(hexes, frames, local_mask, sliders, projection.get(), fidelity.get(), tolerance, options);
+      stats.n_worst_hex_moves += n;
+      logger().debug("hex smoothing round {}: {} moves raising the worst hexes", round, n);
+      keep_the_better(hexes, best);
+    }
+    if (fidelity) {
+      const int n = reduce_boundary_deviation(hexes, boundary_quads, all_sliders, *projection, *fidelity, tolerance, options);
+      stats.n_fidelity_moves += n;
+      logger().debug("hex smoothing round {}: {} moves bringing the hex boundary closer to the input", round, n);
+      keep_the_better(hexes, best);
+    }
   }
   stats.n_inverted_corners_before = initial.n_inverted_corners;
   stats.n_inverted_corners_after = best.n_inverted_corners;

@@ -60,6 +60,10 @@ struct HexSmoothingOptions {
   /// box diagonal), both ways (0: the search keeps `slide_reach` and no such check).
   double worst_hex_reach = 1.0;
   double fidelity_tolerance = 0.005;
+  /// Rounds of that search followed by the fidelity pass (2: the search runs again where the
+  /// fidelity pass left hexes at its floor; rocker arm SJ min 0.388 -> 0.398, spot 0.321 -> 0.328,
+  /// docs/polycut_volume.md session 8).
+  int search_rounds = 2;
   /// @throws InvalidInputError naming the field.
   void validate() const;
 };
