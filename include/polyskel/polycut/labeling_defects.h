@@ -55,8 +55,10 @@ struct DefectKinds {
   /// Off by default: it needs the plane-order search on every evaluation (tens of
   /// milliseconds on a 20K-triangle labelling), paid only by the search that needs it.
   bool unrealisable_faces = false;
-  /// Node budget of that search here (an undecided labelling counts as unrealisable).
-  long realisability_node_budget = 200'000;
+  /// Node budget of that search here (an undecided labelling counts as unrealisable). The
+  /// shared models' labellings are decided within 6K nodes; an undecided one spends the whole
+  /// budget on every branch evaluation, so it is kept small.
+  long realisability_node_budget = 20'000;
 };
 
 /// The defects of every boundary of `analysis`, in order, of the kinds asked for (the
