@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <numeric>
 #include <unordered_map>
@@ -199,20 +200,25 @@ bool inside_by_parity(const TriMesh& mesh, const std::vector<int>& faces, const 
 
 std::vector<TriMesh> split_parts(const TriMesh& mesh) {
   if (mesh.n_faces() == 0) return {mesh};
-  // Weld exactly coincident vertices, then join vertices of each face.
-  std::map<std::array<double, 3>, int> first_of;
+  // Weld exactly coincident vertices (equal neighbours once sorted by position, instead of a
+  // std::map of positions: the horse's split 56 -> 23 ms), then join vertices of each face.
   UnionFind uf(mesh.n_vertices());
-  for (int v = 0; v < mesh.n_vertices(); ++v) {
-    const auto [it, inserted] = first_of.try_emplace({mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)}, v);
-    if (!inserted) uf.unite(v, it->second);
-  }
+  std::vector<int> by_position(static_cast<std::size_t>(mesh.n_vertices()));
+  std::iota(by_position.begin(), by_position.end(), 0);
+  const auto position = [&](int v) { return std::array<double, 3>{mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)}; };
+  std::sort(by_position.begin(), by_position.end(), [&](int a, int b) { return position(a) < position(b); });
+  for (std::size_t i = 1; i < by_position.size(); ++i)
+    if (position(by_position[i]) == position(by_position[i - 1])) uf.unite(by_position[i], by_position[i - 1]);
   for (int f = 0; f < mesh.n_faces(); ++f) {
     uf.unite(mesh.F(f, 0), mesh.F(f, 1));
     uf.unite(mesh.F(f, 0), mesh.F(f, 2));
   }
+  std::vector<int> root_of_face(static_cast<std::size_t>(mesh.n_faces()));
+  for (int f = 0; f < mesh.n_faces(); ++f) root_of_face[static_cast<std::size_t>(f)] = uf.find(mesh.F(f, 0));
+  if (std::all_of(root_of_face.begin(), root_of_face.end(), [&](int r) { return r == root_of_face.front(); }))
+    return {mesh};  // one part: the common case, decided without grouping the faces
   std::map<int, std::vector<int>> by_root;
-  for (int f = 0; f < mesh.n_faces(); ++f) by_root[uf.find(mesh.F(f, 0))].push_back(f);
-  if (by_root.size() == 1) return {mesh};
+  for (int f = 0; f < mesh.n_faces(); ++f) by_root[root_of_face[static_cast<std::size_t>(f)]].push_back(f);
   struct Part {
     std::vector<int> faces;
     double area = 0.0;

@@ -69,6 +69,29 @@ TEST(PartTopology, agrees_with_the_full_topology_report) {
   EXPECT_EQ(detail::part_topology(pinched).genus, -1);
 }
 
+TEST(NaiveSkeleton, parts_are_split_by_connectivity_after_welding_coincident_vertices) {
+  const TriMesh sphere = test::icosphere(2);
+  // Two separate spheres: two parts of equal size.
+  const TriMesh two = test::merged({sphere, test::transformed(sphere, Eigen::Matrix3d::Identity(), Vec3(3, 0, 0))});
+  const std::vector<TriMesh> parts = detail::split_parts(two);
+  ASSERT_EQ(parts.size(), 2u);
+  EXPECT_EQ(parts[0].n_faces(), sphere.n_faces());
+  EXPECT_EQ(parts[1].n_faces(), sphere.n_faces());
+  // The same two spheres as a soup (every triangle with its own three vertices): welded back
+  // into the same two parts (unwelded they would be hundreds of tiny parts, kept whole).
+  TriMesh soup;
+  soup.V.resize(3 * two.n_faces(), 3);
+  soup.F.resize(two.n_faces(), 3);
+  for (int f = 0; f < two.n_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      soup.V.row(3 * f + k) = two.V.row(two.F(f, k));
+      soup.F(f, k) = 3 * f + k;
+    }
+  const std::vector<TriMesh> welded = detail::split_parts(soup);
+  ASSERT_EQ(welded.size(), 2u);
+  EXPECT_EQ(welded[0].n_faces(), sphere.n_faces());
+}
+
 TEST(NaiveSkeleton, capsule_is_one_branch_on_the_axis) {
   constexpr double kRadius = 0.3, kHalf = 1.2;
   const TriMesh capsule = test::capsule(kRadius, kHalf, 48);
