@@ -318,7 +318,16 @@ class HillClimber {
   /// stall instead, dissolve_charts_at_defects.) Returns how many charts were flipped.
   int flip_backward_charts(Branch& branch) const {
     int flipped = 0;
-    for (int c : std::vector<int>(branch.defects.mirrored_charts)) {
+    // After a flip the charts are renumbered: the next candidate is read from the new analysis.
+    while (const std::optional<Branch> next = flip_one_backward_chart(branch)) {
+      branch = *next;
+      ++flipped;
+    }
+    return flipped;
+  }
+
+  std::optional<Branch> flip_one_backward_chart(const Branch& branch) const {
+    for (int c : branch.defects.mirrored_charts) {
       const auto& faces = branch.analysis.chart_faces[static_cast<size_t>(c)];
       const int label = branch.analysis.chart_label[static_cast<size_t>(c)];
       if (frozen_[static_cast<size_t>(faces.front())]) continue;
@@ -331,12 +340,9 @@ class HillClimber {
       if (!trial.valid || trial.n_defects() >= branch.n_defects()) continue;
       logger().debug("hill climbing: chart {} ({} triangles) faced away from label {}: flipped, defects {} -> {}", c,
                      faces.size(), label, branch.n_defects(), trial.n_defects());
-      branch = std::move(trial);
-      ++flipped;
-      // The charts are renumbered: the next flip is judged on the new analysis.
-      return flipped + flip_backward_charts(branch);
+      return trial;
     }
-    return flipped;
+    return std::nullopt;
   }
 
   /// Beyond the thesis: a turning point that resists biasing usually sits on a small chart

@@ -383,10 +383,30 @@ double edge_length(const TriMesh& surface, const PolycubeEdge& e) {
   return length;
 }
 
-}  // namespace
+/// The debug log of every face the orientation leaves wrong, with its walk (built only when
+/// debug output is on: the labelling search orients many unrealisable labellings).
+void log_wrong_faces(const FaceCycles& cycles, const std::vector<PolycubeEdge>& edges,
+                     const PolycubeEdgeOrientation& result) {
+  if (!logger().should_log(spdlog::level::debug)) return;
+  for (const int chart : result.bad_faces) {
+    const auto c = static_cast<size_t>(chart);
+    std::string walk;
+    for (const auto& loop : cycles.loops[c]) {
+      walk += " [";
+      for (const FaceStep& step : loop) {
+        const PolycubeEdge& e = edges[static_cast<size_t>(step.edge)];
+        walk += fmt::format(" {}{} (planes {}, {}; charts {}, {})", "XYZ"[e.axis],
+                            step.direction * result.sign[static_cast<size_t>(step.edge)] > 0 ? '+' : '-',
+                            e.first_plane, e.last_plane, e.charts[0], e.charts[1]);
+      }
+      walk += " ]";
+    }
+    logger().debug("edge orientation: face of chart {} (label {}) turns {} instead of {}, {} loop(s):{}", c,
+                   cycles.chart_label[c], result.face_turning[c], cycles.expected_turning[c], cycles.loops[c].size(), walk);
+  }
+}
 
-std::vector<PolycubeEdge> polycube_edges(const TriMesh& surface, const Labeling& labeling) {
-  const detail::PolycubeCharts charts = detail::analyse_polycube_charts(surface.F, surface.n_vertices(), labeling);
+std::vector<PolycubeEdge> edges_of_charts(const TriMesh& surface, const detail::PolycubeCharts& charts) {
   std::vector<PolycubeEdge> edges;
   for (detail::PolycubeChain& chain : detail::polycube_chains(surface.F, surface.n_vertices(), charts)) {
     PolycubeEdge e;
@@ -401,11 +421,10 @@ std::vector<PolycubeEdge> polycube_edges(const TriMesh& surface, const Labeling&
   return edges;
 }
 
-PolycubeEdgeOrientation orient_polycube_edges(const TriMesh& surface, const Labeling& labeling,
-                                              const std::vector<PolycubeEdge>& edges,
-                                              const std::vector<int>& preferred_sign,
-                                              const Eigen::VectorXd& plane_coordinates, long exact_node_budget) {
-  const detail::PolycubeCharts charts = detail::analyse_polycube_charts(surface.F, surface.n_vertices(), labeling);
+/// orient_polycube_edges on charts already analysed.
+PolycubeEdgeOrientation orient_on_charts(const TriMesh& surface, const detail::PolycubeCharts& charts,
+                                         const std::vector<PolycubeEdge>& edges, const std::vector<int>& preferred_sign,
+                                         const Eigen::VectorXd& plane_coordinates, long exact_node_budget) {
   const FaceCycles cycles = face_cycles(surface, charts, edges);
   // One unknown per unordered pair of end planes: order[pair] = +1 when the higher-numbered plane
   // is above the lower one. Edges between the same two planes share it.
@@ -509,31 +528,31 @@ PolycubeEdgeOrientation orient_polycube_edges(const TriMesh& surface, const Labe
     if (cycles.checkable[c] && state.turning[c] != cycles.expected_turning[c]) result.bad_faces.push_back(static_cast<int>(c));
   result.defect_sites = defect_sites(cycles, edges, result.sign, state);
   result.mirrored_face_triangles = mirrored_face_triangles(surface, charts, cycles, state);
-  for (size_t c = 0; c < cycles.checkable.size(); ++c)
-    if (cycles.checkable[c] && state.turning[c] != cycles.expected_turning[c]) {
-      std::string walk;
-      for (const auto& loop : cycles.loops[c]) {
-        walk += " [";
-        for (const FaceStep& step : loop) {
-          const PolycubeEdge& e = edges[static_cast<size_t>(step.edge)];
-          walk += fmt::format(" {}{} (planes {}, {}; charts {}, {})", "XYZ"[e.axis],
-                              step.direction * result.sign[static_cast<size_t>(step.edge)] > 0 ? '+' : '-',
-                              e.first_plane, e.last_plane, e.charts[0], e.charts[1]);
-        }
-        walk += " ]";
-      }
-      logger().debug("edge orientation: face of chart {} (label {}) turns {} instead of {}, {} loop(s):{}", c,
-                     cycles.chart_label[c], state.turning[c], cycles.expected_turning[c], cycles.loops[c].size(), walk);
-    }
+  log_wrong_faces(cycles, edges, result);
   return result;
 }
 
+}  // namespace
+
+std::vector<PolycubeEdge> polycube_edges(const TriMesh& surface, const Labeling& labeling) {
+  return edges_of_charts(surface, detail::analyse_polycube_charts(surface.F, surface.n_vertices(), labeling));
+}
+
+PolycubeEdgeOrientation orient_polycube_edges(const TriMesh& surface, const Labeling& labeling,
+                                              const std::vector<PolycubeEdge>& edges,
+                                              const std::vector<int>& preferred_sign,
+                                              const Eigen::VectorXd& plane_coordinates, long exact_node_budget) {
+  const detail::PolycubeCharts charts = detail::analyse_polycube_charts(surface.F, surface.n_vertices(), labeling);
+  return orient_on_charts(surface, charts, edges, preferred_sign, plane_coordinates, exact_node_budget);
+}
+
 PolycubeRealisability polycube_realisability(const TriMesh& surface, const Labeling& labeling, long exact_node_budget) {
-  const std::vector<PolycubeEdge> edges = polycube_edges(surface, labeling);
+  const detail::PolycubeCharts charts = detail::analyse_polycube_charts(surface.F, surface.n_vertices(), labeling);
+  const std::vector<PolycubeEdge> edges = edges_of_charts(surface, charts);
   int n_planes = 0;
   for (const PolycubeEdge& e : edges) n_planes = std::max({n_planes, e.first_plane + 1, e.last_plane + 1});
-  const PolycubeEdgeOrientation o = orient_polycube_edges(surface, labeling, edges, std::vector<int>(edges.size(), 0),
-                                                          Eigen::VectorXd::Zero(n_planes), exact_node_budget);
+  const PolycubeEdgeOrientation o = orient_on_charts(surface, charts, edges, std::vector<int>(edges.size(), 0),
+                                                     Eigen::VectorXd::Zero(n_planes), exact_node_budget);
   PolycubeRealisability r;
   r.realisable = o.n_bad_faces == 0 && o.n_bad_corners == 0;
   r.unknown = o.exact_search_out_of_budget;
@@ -547,7 +566,7 @@ PolycubeRealisability polycube_realisability(const TriMesh& surface, const Label
 std::vector<std::array<int, 2>> polycube_face_turnings(const TriMesh& surface, const Labeling& labeling,
                                                        const Eigen::MatrixX3d& V) {
   const detail::PolycubeCharts charts = detail::analyse_polycube_charts(surface.F, surface.n_vertices(), labeling);
-  const std::vector<PolycubeEdge> edges = polycube_edges(surface, labeling);
+  const std::vector<PolycubeEdge> edges = edges_of_charts(surface, charts);
   const FaceCycles cycles = face_cycles(surface, charts, edges);
   std::vector<int> sign(edges.size(), 0);
   for (size_t e = 0; e < edges.size(); ++e) {
