@@ -13,9 +13,15 @@ namespace polyskel {
 namespace {
 std::filesystem::path temporary_sibling(const std::filesystem::path& path) {
   static std::atomic<unsigned> counter{0};
-  const std::string suffix =
-      ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
-  return path.parent_path() / ("." + path.filename().string() + suffix);
+  // Hidden, in the same folder (so the rename stays on one file system), unique per process
+  // and call. Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "." + string.
+  std::string name = ".";
+  name += path.filename().string();
+  name += ".tmp.";
+  name += std::to_string(::getpid());
+  name += '.';
+  name += std::to_string(counter.fetch_add(1));
+  return path.parent_path() / name;
 }
 }  // namespace
 

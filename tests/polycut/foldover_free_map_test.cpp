@@ -82,8 +82,11 @@ TEST(FoldoverFreeMap, local_untangling_untangles_like_the_whole_map) {
   // Untangled, the last pass minimises the true energy: it ends near the whole map's minimum.
   EXPECT_LT(s_local.energy_after, 1.01 * s_whole.energy_after);
   // Fixed entries keep their values.
-  for (Eigen::Index v = 0; v < grid.X.rows(); ++v)
-    if (grid.free_mask(v, 0) == 0) EXPECT_EQ(X_local.row(v), grid.X.row(v));
+  for (Eigen::Index v = 0; v < grid.X.rows(); ++v) {
+    if (grid.free_mask(v, 0) == 0) {
+      EXPECT_EQ(X_local.row(v), grid.X.row(v));
+    }
+  }
 }
 
 TEST(FoldoverFreeMap, result_does_not_depend_on_the_order_of_the_simplices) {

@@ -37,7 +37,9 @@ TEST_P(LBlockPipeline, gives_an_exact_polycube_and_a_valid_map) {
 }
 
 INSTANTIATE_TEST_SUITE_P(PolycubeVolume, LBlockPipeline, ::testing::Values(false, true),
-                         [](const auto& info) { return info.param ? "with_boundary_refinement" : "without_boundary_refinement"; });
+                         [](const auto& test_info) {
+                           return test_info.param ? "with_boundary_refinement" : "without_boundary_refinement";
+                         });
 
 TEST(PolycubeVolume, chord_splitting_leaves_every_chart_triangle_a_free_vertex) {
   // A cube of 12 triangles: each face's diagonal joins two corners, so each face is split once.

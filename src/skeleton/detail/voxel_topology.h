@@ -70,12 +70,12 @@ struct TopologyParams {
   int min_views = 2;
   bool loops = true;
   int max_loops = -1;  ///< known number of tunnels (closed manifold input); -1: the hull's b1
-  int betti_closing = 1;
+  int betti_closing = 1;  ///< voxels of closing before the hull's b1 is counted (see hull_first_betti)
   /// Perceptual core extraction: a terminal branch whose end point stands out of its joint's
   /// zone by less than this (model units) is pruned too (noisy input: the noise's reach).
   double prune_slack = 0.0;
   bool trim_tips = true;    ///< cut terminal branches back to where their zone reaches the end (trim_tips)
-  bool hull_radii = false;  ///< radii = distance to the hull boundary (else Eq. 5.5's minimum)  ///< voxels of closing before the hull's b1 is counted (see hull_first_betti)
+  bool hull_radii = false;  ///< radii = distance to the hull boundary (else Eq. 5.5's minimum)
 };
 
 /// ORG spanning forest of the hull voxels, weak-leaf pruning, perceptual core extraction,
