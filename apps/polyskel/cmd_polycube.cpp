@@ -34,6 +34,7 @@ struct PolycubeArguments {
   bool as_json = false;
   bool png = false;  // --png / --glb: pictures next to the outputs (issue 7)
   bool glb = false;
+  int compactness_retries = -1;  // -1: every factor of the options' list
   polycut::PolycubeLabelingOptions options;
   polycut::PolycubeVolumeOptions volume;
 };
@@ -75,7 +76,8 @@ nlohmann::json parameters_json(const PolycubeArguments& a) {
           {"full_thaw_every_stalls", o.hill_climbing.full_thaw_every_stalls},
           {"remove_zero_length_edges", o.remove_zero_length_edges},
           {"remove_unrealisable_faces", o.remove_unrealisable_faces},
-          {"refine_when_needed", o.refine_when_needed}};
+          {"refine_when_needed", o.refine_when_needed},
+          {"compactness_retry_factors", o.compactness_retry_factors}};
 }
 
 nlohmann::json boundary_refinement_json(const polycut::BoundaryRefinementResult& r, bool enabled) {
@@ -95,6 +97,9 @@ int run_polycube(PolycubeArguments& a) {
       {"restart", polycut::HillClimbingStrategy::Restart},
       {"auto", polycut::HillClimbingStrategy::Auto}};
   a.options.hill_climbing.strategy = kStrategies.at(a.strategy);
+  auto& retries = a.options.compactness_retry_factors;
+  if (a.compactness_retries >= 0 && a.compactness_retries < static_cast<int>(retries.size()))
+    retries.resize(a.compactness_retries);
   const TriMesh mesh = read_input_mesh(a.input);
   Timer total;
   polycut::PolycubeLabelingResult result;
@@ -124,6 +129,8 @@ int run_polycube(PolycubeArguments& a) {
                              {"backward_charts_flipped", result.hill_climbing.n_flipped_charts},
                              {"realisability_search", result.realisability_search},
                              {"stop_reason", result.hill_climbing.stop_reason}};
+  report["compactness_used"] = result.compactness_used;
+  report["compactness_tried"] = result.compactness_tried;
   report["small_charts_removed"] = result.n_small_charts_removed;
   report["boundaries_polished"] = result.n_boundaries_polished;
   report["validity_repair"] = {{"rounds", result.repair.rounds},
@@ -135,7 +142,7 @@ int run_polycube(PolycubeArguments& a) {
   std::optional<polycut::PolycubeVolumeResult> volume;
   if (a.stage != "labeling" && result.converged) {
     a.volume.build_hex_mesh = a.stage == "hex";
-    a.volume.boundary_refinement.compactness = a.options.graph_cut.compactness;
+    a.volume.boundary_refinement.compactness = result.compactness_used;
     a.volume.boundary_refinement.fidelity_sigma = a.options.graph_cut.fidelity_sigma;
     a.volume.boundary_refinement.turning_points = a.options.hill_climbing.turning_points;
     volume = polycut::run_polycube_volume(result.surface, result.labels, a.volume, progress_callback());
@@ -277,6 +284,10 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
       ->check(CLI::IsMember({"labeling", "polycube", "hex"}))->capture_default_str();
   command->add_option("--compactness,-c", a->options.graph_cut.compactness, "c of Eq. 2.1 (more: fewer charts)")
       ->check(CLI::NonNegativeNumber)->capture_default_str();
+  command->add_option("--compactness-retries", a->compactness_retries,
+                      "when no PolyCube realises the labelling, label again at up to this many other compactness "
+                      "values (c x 7/6, 5/6, 4/3, 2/3) and keep the first realisable one; 0: never")
+      ->check(CLI::Range(0, 4));
   command->add_option("--strategy", a->strategy, "hill-climbing communication: fast, restart, auto")
       ->check(CLI::IsMember({"fast", "restart", "auto"}))->capture_default_str();
   command->add_option("--labeling", a->labeling_file, "start from this labelling (one label per triangle)");

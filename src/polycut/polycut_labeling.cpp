@@ -189,6 +189,38 @@ void label_surface(const TriMesh& surface, const Labeling* start, const Polycube
   result.converged = valid_monotone_without_zero_length_edges(result.final);
 }
 
+bool realisable(const PolycubeLabelingResult& r) { return r.converged && r.final.realisable == "yes"; }
+
+/// Beyond the thesis (PolycubeLabelingOptions::compactness_retry_factors): labels `result`'s
+/// surface again from the graph cut at other compactness values, without the third search, and
+/// keeps the first realisable labelling; `result` is unchanged when none is. From the graph cut
+/// even when the first attempt started from a given labelling: that one was searched at length
+/// and stays unrealisable, a new chart layout is what the retry is for. Its time is one stage.
+void retry_other_compactness(const PolycubeLabelingOptions& options, const ProgressCallback& progress,
+                             PolycubeLabelingResult& result, StageTimes& times) {
+  Timer timer;
+  for (const double factor : options.compactness_retry_factors) {
+    PolycubeLabelingOptions retry = options;
+    retry.graph_cut.compactness = options.graph_cut.compactness * factor;
+    retry.remove_unrealisable_faces = false;
+    logger().info("no PolyCube realises the labelling at compactness {:.3g}: labelling again at {:.3g}",
+                  result.compactness_used, retry.graph_cut.compactness);
+    PolycubeLabelingResult attempt;
+    label_surface(result.surface, nullptr, retry, progress, attempt);
+    result.compactness_tried.push_back(retry.graph_cut.compactness);
+    if (!realisable(attempt)) continue;
+    attempt.surface = std::move(result.surface);
+    attempt.n_refinements = result.n_refinements;
+    attempt.flipped_orientation = result.flipped_orientation;
+    attempt.compactness_tried = std::move(result.compactness_tried);
+    attempt.compactness_used = retry.graph_cut.compactness;
+    attempt.stage_seconds.clear();
+    result = std::move(attempt);
+    break;
+  }
+  times.emplace_back("compactness_retries", timer.seconds());
+}
+
 PolycubeLabelingResult run_pipeline(const TriMesh& input, const Labeling* start,
                                     const PolycubeLabelingOptions& options, const ProgressCallback& progress) {
   options.graph_cut.validate();
@@ -203,8 +235,12 @@ PolycubeLabelingResult run_pipeline(const TriMesh& input, const Labeling* start,
   const Labeling* seed = start;
   StageTimes times;
   while (true) {
+    result.compactness_used = options.graph_cut.compactness;
+    result.compactness_tried = {options.graph_cut.compactness};
     label_surface(result.surface, seed, options, progress, result);
     times.insert(times.end(), result.stage_seconds.begin(), result.stage_seconds.end());
+    if (result.converged && !realisable(result) && !options.compactness_retry_factors.empty())
+      retry_other_compactness(options, progress, result, times);
     if (result.converged) break;
     if (!options.refine_when_needed || result.n_refinements >= options.max_refinements ||
         4L * result.surface.n_faces() > options.max_refined_faces)
@@ -220,8 +256,14 @@ PolycubeLabelingResult run_pipeline(const TriMesh& input, const Labeling* start,
   }
   result.stage_seconds = times;
   if (result.flipped_orientation) result.surface.F.col(1).swap(result.surface.F.col(2));
+  const std::string at_other_compactness =
+      result.compactness_used != options.graph_cut.compactness
+          ? fmt::format(" {}at compactness {:.3g} (no PolyCube realises the {}labelling at {:.3g})",
+                        start != nullptr ? "from the graph cut " : "", result.compactness_used,
+                        start != nullptr ? "given " : "", options.graph_cut.compactness)
+          : "";
   result.status = result.converged ? (result.final.realisable == "no" ? "valid and monotone, but no PolyCube realises it"
-                                                                     : "valid and monotone")
+                                                                     : "valid and monotone" + at_other_compactness)
                   : !result.final.valid ? "not converged: labelling invalid (" + result.hill_climbing.stop_reason + ")"
                   : "not converged: " + defects_left(result.final) + " left (" + result.hill_climbing.stop_reason + ")";
   return result;

@@ -79,16 +79,40 @@ TEST(PolycutLabeling, a_valid_monotone_labelling_no_polycube_realises_is_searche
   const Labeling start = test::swapped_x_sides_cube_labeling(cube);
   PolycubeLabelingOptions without_third_search;
   without_third_search.remove_unrealisable_faces = false;
+  without_third_search.compactness_retry_factors.clear();
   const auto kept = refine_polycube_labeling(cube.mesh, start, without_third_search);
   expect_valid_and_monotone(kept);
   EXPECT_EQ(kept.final.realisable, "no");
   EXPECT_EQ(kept.status, "valid and monotone, but no PolyCube realises it");
+  EXPECT_EQ(kept.compactness_used, without_third_search.graph_cut.compactness);
 
   const auto r = refine_polycube_labeling(cube.mesh, start);
   expect_valid_and_monotone(r);
   EXPECT_EQ(r.final.realisable, "yes");
   EXPECT_EQ(r.final.n_zero_length_edges, 0);
   EXPECT_EQ(r.status, "valid and monotone");
+}
+
+TEST(PolycutLabeling, an_unrealisable_labelling_is_labelled_again_at_another_compactness) {
+  // Without the third search the swapped cube stays unrealisable at c; the first retry labels
+  // from the graph cut at c x 7/6, which finds the cube's six sides.
+  const auto cube = test::cube_with_cells(6);
+  const Labeling start = test::swapped_x_sides_cube_labeling(cube);
+  PolycubeLabelingOptions options;
+  options.remove_unrealisable_faces = false;
+  const double c = options.graph_cut.compactness;
+  const auto r = refine_polycube_labeling(cube.mesh, start, options);
+  expect_valid_and_monotone(r);
+  EXPECT_EQ(r.final.realisable, "yes");
+  EXPECT_EQ(r.final.n_charts, 6);
+  EXPECT_DOUBLE_EQ(r.compactness_used, c * options.compactness_retry_factors.front());
+  EXPECT_EQ(r.compactness_tried, (std::vector<double>{c, r.compactness_used}));
+  EXPECT_NE(r.status.find("from the graph cut at compactness"), std::string::npos) << r.status;
+
+  // Nothing to retry when the first labelling is realisable: the requested c is kept.
+  const auto plain = compute_polycube_labeling(cube.mesh, options);
+  EXPECT_EQ(plain.compactness_used, c);
+  EXPECT_EQ(plain.compactness_tried.size(), 1u);
 }
 
 TEST(PolycutLabeling, too_coarse_mesh_is_refined) {

@@ -10,6 +10,7 @@
 /// geometry exactly, and labelled again; the result then refers to the refined surface.
 
 #include <string>
+#include <vector>
 
 #include "polyskel/core/progress.h"
 #include "polyskel/core/timer.h"
@@ -37,6 +38,14 @@ struct PolycubeLabelingOptions {
   /// the faces and corners that cannot be embedded as defects; kept only if it ends realisable.
   bool remove_unrealisable_faces = true;
   int max_realisability_iterations = 150;  ///< iteration cap of that third search
+  /// Beyond the thesis: when the result at the requested compactness c is valid and monotone
+  /// but no PolyCube realises it (even after the third search), label again at c times each of
+  /// these factors in turn and keep the first realisable result. The compactness weighs the
+  /// charts' boundaries against fidelity (Eq. 2.1), so a nearby c gives another chart layout
+  /// around the same features; the thesis picks c by hand per model for the same reason (4 for
+  /// bimba and lion, 4.5 for the armadillo, §2.6). Nearest factors first; empty: never retry.
+  /// The retries skip the third search (it costs minutes when it fails, a retry seconds).
+  std::vector<double> compactness_retry_factors = {7.0 / 6.0, 5.0 / 6.0, 4.0 / 3.0, 2.0 / 3.0};
   bool refine_when_needed = true;   ///< 1-to-4 refinement when no valid labelling is found
   int max_refinements = 3;
   /// Only meshes this coarse are refined: a fine mesh that fails needs a better search, not
@@ -88,6 +97,10 @@ struct PolycubeLabelingResult {
   /// The third search (remove_unrealisable_faces): "not needed", "realisable" (it found a
   /// realisable labelling) or "not solved" (the second search's labelling is kept).
   std::string realisability_search = "not needed";
+  /// The compactness of the kept labelling: graph_cut.compactness, or the retry that found a
+  /// realisable one (compactness_retry_factors).
+  double compactness_used = 0.0;
+  std::vector<double> compactness_tried;  ///< every compactness labelled, in order
   ValidityRepairStats repair;
   StageTimes stage_seconds;
 };
