@@ -286,7 +286,7 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   command->add_option("--compactness-retries", a->compactness_retries,
                       "when no PolyCube realises the labelling, label again at up to this many other compactness "
-                      "values (c x 7/6, 5/6, 4/3, 2/3) and keep the first realisable one; 0: never")
+                      "values (c x 5/6, 7/6, 2/3, 4/3) and keep the first realisable one; 0: never")
       ->check(CLI::Range(0, 4));
   command->add_option("--strategy", a->strategy, "hill-climbing communication: fast, restart, auto")
       ->check(CLI::IsMember({"fast", "restart", "auto"}))->capture_default_str();

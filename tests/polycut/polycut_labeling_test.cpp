@@ -95,7 +95,7 @@ TEST(PolycutLabeling, a_valid_monotone_labelling_no_polycube_realises_is_searche
 
 TEST(PolycutLabeling, an_unrealisable_labelling_is_labelled_again_at_another_compactness) {
   // Without the third search the swapped cube stays unrealisable at c; the first retry labels
-  // from the graph cut at c x 7/6, which finds the cube's six sides.
+  // from the graph cut at c x 5/6, which finds the cube's six sides.
   const auto cube = test::cube_with_cells(6);
   const Labeling start = test::swapped_x_sides_cube_labeling(cube);
   PolycubeLabelingOptions options;

@@ -43,9 +43,11 @@ struct PolycubeLabelingOptions {
   /// these factors in turn and keep the first realisable result. The compactness weighs the
   /// charts' boundaries against fidelity (Eq. 2.1), so a nearby c gives another chart layout
   /// around the same features; the thesis picks c by hand per model for the same reason (4 for
-  /// bimba and lion, 4.5 for the armadillo, §2.6). Nearest factors first; empty: never retry.
-  /// The retries skip the third search (it costs minutes when it fails, a retry seconds).
-  std::vector<double> compactness_retry_factors = {7.0 / 6.0, 5.0 / 6.0, 4.0 / 3.0, 2.0 / 3.0};
+  /// bimba and lion, 4.5 for the armadillo, §2.6). Nearest factors first, and of two equally
+  /// near the lower c first: more charts follow the surface more closely (chinese lion: c = 2.5
+  /// realisable with 14 charts at 43.6 degrees mean fidelity, c = 3.5 with 8 at 48.3). Empty:
+  /// never retry. The retries skip the third search (minutes when it fails, a retry seconds).
+  std::vector<double> compactness_retry_factors = {5.0 / 6.0, 7.0 / 6.0, 2.0 / 3.0, 4.0 / 3.0};
   bool refine_when_needed = true;   ///< 1-to-4 refinement when no valid labelling is found
   int max_refinements = 3;
   /// Only meshes this coarse are refined: a fine mesh that fails needs a better search, not
