@@ -168,12 +168,35 @@ RgbImage render_picture(const PictureContent& content, const PictureOptions& opt
       options.grid ? std::vector<std::string>{"front", "side", "top", "iso"} : std::vector<std::string>{options.view};
   const int tiles = options.grid ? 2 : 1;
   const int tile = n / tiles;
-  // The tiles of the top row leave the title and notes their own band, so no text is drawn
-  // over the model.
-  int text_band = 0;
-  if (!content.title.empty()) text_band += 12 * (scale + 1);
-  text_band += 10 * scale * static_cast<int>(deco.notes.size());
-  if (text_band > 0) text_band = std::min(text_band + 8 * scale, tile / 3);
+
+  // Title and notes top left; legend and colour bar top right, or under the text when the two
+  // would meet. The tiles of the top row leave all of it its own band, so that nothing is drawn
+  // over the model (the colour bar is shortened to fit rather than the band grown past a third
+  // of a tile).
+  int text_h = 0, text_right = 0;
+  if (!content.title.empty()) {
+    text_right = text_size(content.title, scale + 1).first;
+    text_h += 12 * (scale + 1);
+  }
+  for (const auto& note : deco.notes) {
+    text_right = std::max(text_right, text_size(note, scale).first);
+    text_h += 10 * scale;
+  }
+  int legend_w = 0;
+  for (const auto& e : deco.legend) legend_w = std::max(legend_w, text_size(e.caption, scale).first);
+  legend_w += 20 * scale;
+  const bool below = text_right + 6 * scale + legend_w + 12 * scale > n;
+  const int margin = 6 * scale;
+  const int legend_h = deco.legend.empty() ? 0 : legend_height(deco.legend, scale) + margin;
+  const int text_block = text_h > 0 ? text_h + 8 * scale : 0;
+  const int max_band = tile / 3;
+  const int bar_space = std::max(0, max_band - margin - (below ? text_block + legend_h : legend_h));
+  const int bar_h = deco.quality_bar ? std::max(n / 16, std::min(n / 10, bar_space - color_bar_box_height(0, scale)))
+                                     : 0;
+  const int decoration_h = legend_h + (deco.quality_bar ? color_bar_box_height(bar_h, scale) : 0);
+  int text_band = below ? text_block + decoration_h : std::max(text_block, margin + decoration_h);
+  text_band = std::min(text_band, max_band);
+
   for (std::size_t k = 0; k < views.size(); ++k) {
     const int tx = static_cast<int>(k) % tiles * tile, ty = static_cast<int>(k) / tiles * tile;
     const int top = ty == 0 ? text_band : 0;
@@ -191,36 +214,19 @@ RgbImage render_picture(const PictureContent& content, const PictureOptions& opt
       draw_text(image, n - w - 6 * scale, n - h - 4 * scale, views[k] + " view", {90, 90, 90}, scale);
     }
   }
-  // Title and notes, top left, on a light panel so that they read over the model; legend, top
-  // right; colour bar under the legend. When the text would run into the legend, the legend
-  // goes under the text instead.
-  int text_h = 0, text_right = 0;
-  if (!content.title.empty()) {
-    text_right = text_size(content.title, scale + 1).first;
-    text_h += 12 * (scale + 1);
-  }
-  for (const auto& note : deco.notes) {
-    text_right = std::max(text_right, text_size(note, scale).first);
-    text_h += 10 * scale;
-  }
   if (text_h > 0) fill_rect(image, 2 * scale, 2 * scale, text_right + 8 * scale, text_h + 4 * scale, {255, 255, 255}, 0.85);
-  int y = 6 * scale;
+  int y = margin;
   if (!content.title.empty()) {
-    draw_text(image, 6 * scale, y, content.title, kInk, scale + 1);
+    draw_text(image, margin, y, content.title, kInk, scale + 1);
     y += 12 * (scale + 1);
   }
   for (const auto& note : deco.notes) {
-    draw_text(image, 6 * scale, y, note, {70, 70, 70}, scale);
+    draw_text(image, margin, y, note, {70, 70, 70}, scale);
     y += 10 * scale;
   }
-  text_right += 6 * scale;
-  int legend_w = 0;
-  for (const auto& e : deco.legend) legend_w = std::max(legend_w, text_size(e.caption, scale).first);
-  legend_w += 20 * scale;
-  const bool below = text_right + legend_w + 12 * scale > n;
-  int lx = below ? 6 * scale : n - legend_w - 6 * scale, ly = below ? y + 4 * scale : 6 * scale;
-  if (!deco.legend.empty()) ly += draw_legend(image, lx, ly, deco.legend, scale) + 6 * scale;
-  if (deco.quality_bar) draw_color_bar(image, below ? lx : n - 80 * scale, ly, n / 5, 0.0, 1.0, "SJ", &quality_color_of, scale);
+  int lx = below ? margin : n - legend_w - margin, ly = below ? y + 4 * scale : margin;
+  if (!deco.legend.empty()) ly += draw_legend(image, lx, ly, deco.legend, scale) + margin;
+  if (deco.quality_bar) draw_color_bar(image, below ? lx : n - 80 * scale, ly, bar_h, 0.0, 1.0, "SJ", &quality_color_of, scale);
   return image;
 }
 

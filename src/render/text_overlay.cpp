@@ -123,13 +123,24 @@ void fill_rect(RgbImage& image, int x, int y, int w, int h, Rgb8 color, double o
     for (int px = x0; px < x1; ++px) image(px, py) = opacity >= 1.0 ? color : mix(image(px, py), color, opacity);
 }
 
+int legend_height(const std::vector<LegendEntry>& entries, int scale) {
+  if (entries.empty()) return 0;
+  const int line = (kCellH + 4) * scale, pad = 4 * scale;
+  return pad * 2 + line * static_cast<int>(entries.size()) - 4 * scale;
+}
+
+int color_bar_box_height(int h, int scale) {
+  const int pad = 4 * scale, title_h = (kCellH + 4) * scale;
+  return h + title_h + 2 * pad + kCellH * scale;
+}
+
 int draw_legend(RgbImage& image, int x, int y, const std::vector<LegendEntry>& entries, int scale) {
   if (entries.empty()) return 0;
   const int line = (kCellH + 4) * scale, pad = 4 * scale, swatch = kCellH * scale;
   int text_w = 0;
   for (const auto& e : entries) text_w = std::max(text_w, text_size(e.caption, scale).first);
   const int w = pad * 3 + swatch + text_w;
-  const int h = pad * 2 + line * static_cast<int>(entries.size()) - 4 * scale;
+  const int h = legend_height(entries, scale);
   fill_rect(image, x, y, w, h, {255, 255, 255}, 0.85);
   for (std::size_t k = 0; k < entries.size(); ++k) {
     const int ly = y + pad + static_cast<int>(k) * line;
@@ -149,7 +160,7 @@ int draw_color_bar(RgbImage& image, int x, int y, int h, double lo, double hi, c
   const int title_w = text_size(title, scale).first;
   const int w = std::max(pad * 3 + bar_w + label_w, title_w + 2 * pad);
   const int title_h = (kCellH + 4) * scale;
-  fill_rect(image, x, y, w, h + title_h + 2 * pad + kCellH * scale, {255, 255, 255}, 0.85);
+  fill_rect(image, x, y, w, color_bar_box_height(h, scale), {255, 255, 255}, 0.85);
   draw_text(image, x + pad, y + pad, title, {20, 20, 20}, scale);
   const int by = y + pad + title_h + kCellH * scale / 2;
   fill_rect(image, x + pad - 1, by - 1, bar_w + 2, h + 2, {60, 60, 60});

@@ -30,8 +30,15 @@ struct LegendEntry {
 };
 
 /// Draws a boxed legend (swatches and captions, one per line) with its top-left corner at
-/// (x, y); returns its height in pixels.
+/// (x, y); returns its height in pixels (legend_height).
 int draw_legend(RgbImage& image, int x, int y, const std::vector<LegendEntry>& entries, int scale);
+
+/// Height in pixels of the legend draw_legend draws (0 without entries).
+int legend_height(const std::vector<LegendEntry>& entries, int scale);
+
+/// Height in pixels of the box draw_color_bar draws for a bar of `h` pixels (title and labels
+/// included).
+int color_bar_box_height(int h, int scale);
 
 /// Draws a vertical colour bar of `h` pixels (value `hi` on top) with tick labels at both
 /// ends and the middle, and a title above; `color_of(t)` gives the colour of t in [0, 1].
