@@ -5,19 +5,22 @@
 #include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
+#include <optional>
 #include <numeric>
 #include <queue>
 #include <unordered_map>
 
 #include "detail/accurate_slices.h"
+#include "detail/mesh_genus.h"
 #include "detail/solid_probe.h"
 #include "polyskel/core/error.h"
 #include "polyskel/core/union_find.h"
-#include "polyskel/geometry/topology_report.h"
 #include "polyskel/render/rasterizer.h"
 
 namespace polyskel::skeleton {
@@ -922,25 +925,40 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
   std::vector<CloudPoint> cloud;
   double pixel_ref = 0.0;
   double t_views = 0.0, t_match = 0.0;
-  for (int seq = 0; seq < o.sequences; ++seq) {
+  const auto run_views = [&] {
+  // The sequences' frames and cross-sections (independent: cut in parallel).
+  struct Sequence {
+    double rho = 0.0, pixel = 0.0;
+    std::vector<OrthoCamera> cams;
+    std::unique_ptr<detail::RowSlices> slices;
+  };
+  std::vector<Sequence> sequences(static_cast<std::size_t>(o.sequences));
+  tbb::parallel_for(0, o.sequences, [&](int seq) {
     const Vec3 e = axes.col(seq);
+    Sequence& S = sequences[static_cast<std::size_t>(seq)];
     // Frame: image covers every projection of the sequence.
-    double rho = 0.0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (int v = 0; v < shape.n_vertices(); ++v) {
       const Vec3 d = shape.vertex(v) - centroid;
       const double h = d.dot(e);
       lo = std::min(lo, h);
       hi = std::max(hi, h);
-      rho = std::max(rho, (d - h * e).norm());
+      S.rho = std::max(S.rho, (d - h * e).norm());
     }
     const Vec3 center = centroid + 0.5 * (lo + hi) * e;
-    const double extent = std::max(2.0 * rho, hi - lo);
-    const double pixel = extent / (o.resolution * (1.0 - 2.0 * o.margin));
+    const double extent = std::max(2.0 * S.rho, hi - lo);
+    S.pixel = extent / (o.resolution * (1.0 - 2.0 * o.margin));
+    S.cams = rotation_sequence(e, center, S.pixel, o.resolution, o.step_deg, n_views);
+    S.slices = std::make_unique<detail::RowSlices>(shape, S.cams.front());
+  });
+  for (int seq = 0; seq < o.sequences; ++seq) {
+    const Sequence& S = sequences[static_cast<std::size_t>(seq)];
+    const double pixel = S.pixel;
     pixel_ref = std::max(pixel_ref, pixel);
-    const std::vector<OrthoCamera> cams = rotation_sequence(e, center, pixel, o.resolution, o.step_deg, n_views);
+    const std::vector<OrthoCamera>& cams = S.cams;
     AccurateSkeletonOptions so = o;
-    so.matching.first_link_px = std::max(so.matching.delta_px, rho / pixel * o.step_deg * M_PI / 180.0 + so.matching.delta_px);
-    const detail::RowSlices slices(shape, cams.front());
+    so.matching.first_link_px = std::max(so.matching.delta_px, S.rho / pixel * o.step_deg * M_PI / 180.0 + so.matching.delta_px);
+    const detail::RowSlices& slices = *S.slices;
     std::vector<RowSample> samples;
     std::vector<CloudPoint> seq_cloud;
     int used = 0, bundles = 0;
@@ -976,15 +994,26 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
     result.stats.views_per_sequence.push_back(used);
     cloud.insert(cloud.end(), seq_cloud.begin(), seq_cloud.end());
   }
+  };
+  // The shape's solid and genus are independent of the views: computed beside them.
+  std::optional<detail::SolidProbe> solid;
+  int genus = -1;
+  double t_solid = 0.0;
+  tbb::parallel_invoke(run_views, [&] {
+    Timer ts;
+    solid.emplace(shape, axes, o.resolution);
+    genus = detail::closed_manifold_genus(shape);
+    t_solid = ts.seconds();
+  });
   result.times.emplace_back("silhouettes+symmetry", t_views);
   result.times.emplace_back("matching+back-projection", t_match);
+  result.times.emplace_back("solid+genus", t_solid);
 
   Timer tc;
   // The shape's solid: back-projected points outside it are mismatches (a bundle that took
   // one leg in some views and the other leg in others meets between the legs); the curves
   // added across the cloud's holes must stay inside it.
-  const detail::SolidProbe solid(shape, axes, o.resolution);
-  const auto outside = std::remove_if(cloud.begin(), cloud.end(), [&](const CloudPoint& p) { return !solid.inside(p.x); });
+  const auto outside = std::remove_if(cloud.begin(), cloud.end(), [&](const CloudPoint& p) { return !solid->inside(p.x); });
   result.stats.outside_points = static_cast<int>(cloud.end() - outside);
   cloud.erase(outside, cloud.end());
   result.cloud.resize(static_cast<Eigen::Index>(cloud.size()), 3);
@@ -996,10 +1025,9 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
   result.stats.cloud_points = static_cast<int>(cloud.size());
   // Loops at the shape's count (a closed manifold's genus; otherwise unknown).
   ShapeConstraints constraints;
-  constraints.inside_fraction = [&solid](const Vec3& a, const Vec3& b) { return solid.inside_fraction(a, b); };
-  constraints.inside = [&solid](const Vec3& p) { return solid.inside(p); };
-  const geometry::TopologyReport topo = geometry::compute_topology_report(shape);
-  if (topo.closed && topo.edge_manifold && topo.vertex_manifold) constraints.max_loops = topo.genus;
+  constraints.inside_fraction = [&solid](const Vec3& a, const Vec3& b) { return solid->inside_fraction(a, b); };
+  constraints.inside = [&solid](const Vec3& p) { return solid->inside(p); };
+  constraints.max_loops = genus;  // -1: not a closed manifold, no cap
   result.graph = curves_from_cloud(result.cloud, result.cloud_radius, pixel_ref, o, &result.stats, constraints);
   result.times.emplace_back("curves", tc.seconds());
   return result;

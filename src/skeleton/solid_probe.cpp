@@ -3,6 +3,8 @@
 
 #include "detail/accurate_slices.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -22,12 +24,13 @@ SolidProbe::SolidProbe(const TriMesh& mesh, const Eigen::Matrix3d& axes, int res
     pixel_ = k == 0 ? cam.pixel_size : std::max(pixel_, cam.pixel_size);
     views_[static_cast<std::size_t>(k)].camera = cam;
   }
-  for (Columns& c : views_) {
+  tbb::parallel_for(0, 3, [&](int k) {  // three independent images
+    Columns& c = views_[static_cast<std::size_t>(k)];
     c.camera.pixel_size = pixel_;
     RowSlices::Crossings crossings = RowSlices(mesh, c.camera).crossings(c.camera);
     c.start = std::move(crossings.start);
     c.depth = std::move(crossings.depth);
-  }
+  });
 }
 
 bool SolidProbe::odd_in_front(const Columns& c, const Vec3& p) const {

@@ -10,9 +10,12 @@
 #include "polyskel/skeleton/accurate_skeleton.h"
 #include "polyskel/skeleton/perceptual_skeleton.h"
 #include "polyskel/render/rasterizer.h"
+#include "polyskel/geometry/topology_report.h"
 #include "skeleton/detail/accurate_slices.h"
+#include "skeleton/detail/mesh_genus.h"
 #include "skeleton/detail/solid_probe.h"
 #include "skeleton/tube_axes.h"
+#include "support/shapes.h"
 
 namespace polyskel::skeleton {
 namespace {
@@ -288,6 +291,49 @@ TEST(AccurateSkeleton, GapCurvesAreCentredInTheShape) {
   no_centring.inside = nullptr;
   EXPECT_GT(off_axis_in_gap(no_centring), 0.1);
   EXPECT_LT(off_axis_in_gap(tube), 0.03);
+}
+
+TEST(AccurateSkeleton, LoopCapIsTheGenusOfClosedManifoldsOnly) {
+  // The loop cap: the topology report's genus on closed manifold meshes, -1 otherwise.
+  const auto report_genus = [](const TriMesh& m) {
+    const geometry::TopologyReport t = geometry::compute_topology_report(m);
+    return t.closed && t.edge_manifold && t.vertex_manifold ? t.genus : -1;
+  };
+  const auto tubes = test::axis_tubes();
+  std::vector<TriMesh> meshes{test::axis_tube_mesh(tubes[0], false), test::axis_tube_mesh(tubes[1], false),
+                              test::axis_tube_mesh(tubes[2], false), test::icosphere(2),
+                              test::merged({test::torus(2.0, 0.5, 24, 12),
+                                            test::transformed(test::torus(2.0, 0.5, 20, 10), Eigen::Matrix3d::Identity(), Vec3(9, 0, 0)),
+                                            test::transformed(test::icosphere(1), Eigen::Matrix3d::Identity(), Vec3(0, 9, 0))})};
+  EXPECT_EQ(detail::closed_manifold_genus(meshes[0]), 1);
+  EXPECT_EQ(detail::closed_manifold_genus(meshes[2]), 0);
+  EXPECT_EQ(detail::closed_manifold_genus(meshes[4]), 2);
+  // Open: one face removed.
+  TriMesh open = meshes[3];
+  open.F.conservativeResize(open.F.rows() - 1, 3);
+  meshes.push_back(open);
+  EXPECT_EQ(detail::closed_manifold_genus(open), -1);
+  // Pinched: two spheres sharing one vertex.
+  const TriMesh a = test::icosphere(1);
+  TriMesh pinched = test::merged({a, test::transformed(a, Eigen::Matrix3d::Identity(), Vec3(2, 0, 0))});
+  const Vec3 touch = a.vertex(0);
+  int far = 0;  // the second sphere's vertex nearest the first's vertex 0, moved onto it and welded
+  for (int v = a.n_vertices(); v < pinched.n_vertices(); ++v)
+    if ((pinched.vertex(v) - touch).norm() < (pinched.vertex(far) - touch).norm() || far < a.n_vertices()) far = v;
+  for (int f = 0; f < pinched.n_faces(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (pinched.F(f, k) == far) pinched.F(f, k) = 0;
+  meshes.push_back(pinched);
+  EXPECT_EQ(detail::closed_manifold_genus(pinched), -1);
+  // Non-manifold edge: a third face on an edge of the sphere.
+  TriMesh fin = meshes[3];
+  fin.V.conservativeResize(fin.V.rows() + 1, 3);
+  fin.V.row(fin.V.rows() - 1) << 5, 5, 5;
+  fin.F.conservativeResize(fin.F.rows() + 1, 3);
+  fin.F.row(fin.F.rows() - 1) << fin.F(0, 0), fin.F(0, 1), static_cast<int>(fin.V.rows() - 1);
+  meshes.push_back(fin);
+  EXPECT_EQ(detail::closed_manifold_genus(fin), -1);
+  for (const TriMesh& m : meshes) EXPECT_EQ(detail::closed_manifold_genus(m), report_genus(m));
 }
 
 TEST(AccurateSkeleton, MaximalBallsGiveOneSpherePerNode) {
