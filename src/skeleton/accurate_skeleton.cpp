@@ -926,74 +926,75 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
   double pixel_ref = 0.0;
   double t_views = 0.0, t_match = 0.0;
   const auto run_views = [&] {
-  // The sequences' frames and cross-sections (independent: cut in parallel).
-  struct Sequence {
-    double rho = 0.0, pixel = 0.0;
-    std::vector<OrthoCamera> cams;
-    std::unique_ptr<detail::RowSlices> slices;
-  };
-  std::vector<Sequence> sequences(static_cast<std::size_t>(o.sequences));
-  tbb::parallel_for(0, o.sequences, [&](int seq) {
-    const Vec3 e = axes.col(seq);
-    Sequence& S = sequences[static_cast<std::size_t>(seq)];
-    // Frame: image covers every projection of the sequence.
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (int v = 0; v < shape.n_vertices(); ++v) {
-      const Vec3 d = shape.vertex(v) - centroid;
-      const double h = d.dot(e);
-      lo = std::min(lo, h);
-      hi = std::max(hi, h);
-      S.rho = std::max(S.rho, (d - h * e).norm());
-    }
-    const Vec3 center = centroid + 0.5 * (lo + hi) * e;
-    const double extent = std::max(2.0 * S.rho, hi - lo);
-    S.pixel = extent / (o.resolution * (1.0 - 2.0 * o.margin));
-    S.cams = rotation_sequence(e, center, S.pixel, o.resolution, o.step_deg, n_views);
-    S.slices = std::make_unique<detail::RowSlices>(shape, S.cams.front());
-  });
-  for (int seq = 0; seq < o.sequences; ++seq) {
-    const Sequence& S = sequences[static_cast<std::size_t>(seq)];
-    const double pixel = S.pixel;
-    pixel_ref = std::max(pixel_ref, pixel);
-    const std::vector<OrthoCamera>& cams = S.cams;
-    AccurateSkeletonOptions so = o;
-    so.matching.first_link_px = std::max(so.matching.delta_px, S.rho / pixel * o.step_deg * M_PI / 180.0 + so.matching.delta_px);
-    const detail::RowSlices& slices = *S.slices;
-    std::vector<RowSample> samples;
-    std::vector<CloudPoint> seq_cloud;
-    int used = 0, bundles = 0;
-    for (int start = 0; start < n_views; start += o.stop_block) {
-      Timer tv;
-      const int end = std::min(n_views, start + o.stop_block);
-      std::vector<ViewData> data(static_cast<std::size_t>(end - start));
-      tbb::parallel_for(start, end, [&](int k) {
-        data[static_cast<std::size_t>(k - start)] = analyse_view(slices, cams[static_cast<std::size_t>(k)], k, o);
-      });
-      for (ViewData& d : data) {
-        result.stats.symmetry_points += d.sls;
-        result.stats.kept_points += d.kept;
-        result.stats.unique_points += d.unique;
-        result.stats.occlusion_free_points += d.free;
-        samples.insert(samples.end(), d.samples.begin(), d.samples.end());
+    // The sequences' frames and cross-sections (independent: cut in parallel).
+    struct Sequence {
+      double rho = 0.0, pixel = 0.0;
+      std::vector<OrthoCamera> cams;
+      std::unique_ptr<detail::RowSlices> slices;
+    };
+    std::vector<Sequence> sequences(static_cast<std::size_t>(o.sequences));
+    tbb::parallel_for(0, o.sequences, [&](int seq) {
+      const Vec3 e = axes.col(seq);
+      Sequence& S = sequences[static_cast<std::size_t>(seq)];
+      // Frame: image covers every projection of the sequence.
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (int v = 0; v < shape.n_vertices(); ++v) {
+        const Vec3 d = shape.vertex(v) - centroid;
+        const double h = d.dot(e);
+        lo = std::min(lo, h);
+        hi = std::max(hi, h);
+        S.rho = std::max(S.rho, (d - h * e).norm());
       }
-      used = end;
-      t_views += tv.seconds();
-      Timer tm;
-      bundles = 0;  // of the samples so far: the last block's count is the sequence's
-      std::vector<CloudPoint> now = back_project(samples, cams, so, pixel, &bundles);
-      const double fresh = new_fraction(seq_cloud, now, pixel);
-      seq_cloud = std::move(now);
-      t_match += tm.seconds();
-      report_progress(progress, "views", static_cast<double>(seq * n_views + end) / (o.sequences * n_views));
-      const bool enough_span = used * o.step_deg >= 2.0 * o.min_span_deg;
-      if (o.stop_rule && enough_span && start > 0 && fresh < o.stop_new_fraction) break;
+      const Vec3 center = centroid + 0.5 * (lo + hi) * e;
+      const double extent = std::max(2.0 * S.rho, hi - lo);
+      S.pixel = extent / (o.resolution * (1.0 - 2.0 * o.margin));
+      S.cams = rotation_sequence(e, center, S.pixel, o.resolution, o.step_deg, n_views);
+      S.slices = std::make_unique<detail::RowSlices>(shape, S.cams.front());
+    });
+    for (int seq = 0; seq < o.sequences; ++seq) {
+      const Sequence& S = sequences[static_cast<std::size_t>(seq)];
+      const double pixel = S.pixel;
+      pixel_ref = std::max(pixel_ref, pixel);
+      const std::vector<OrthoCamera>& cams = S.cams;
+      AccurateSkeletonOptions so = o;
+      so.matching.first_link_px =
+          std::max(so.matching.delta_px, S.rho / pixel * o.step_deg * M_PI / 180.0 + so.matching.delta_px);
+      const detail::RowSlices& slices = *S.slices;
+      std::vector<RowSample> samples;
+      std::vector<CloudPoint> seq_cloud;
+      int used = 0, bundles = 0;
+      for (int start = 0; start < n_views; start += o.stop_block) {
+        Timer tv;
+        const int end = std::min(n_views, start + o.stop_block);
+        std::vector<ViewData> data(static_cast<std::size_t>(end - start));
+        tbb::parallel_for(start, end, [&](int k) {
+          data[static_cast<std::size_t>(k - start)] = analyse_view(slices, cams[static_cast<std::size_t>(k)], k, o);
+        });
+        for (ViewData& d : data) {
+          result.stats.symmetry_points += d.sls;
+          result.stats.kept_points += d.kept;
+          result.stats.unique_points += d.unique;
+          result.stats.occlusion_free_points += d.free;
+          samples.insert(samples.end(), d.samples.begin(), d.samples.end());
+        }
+        used = end;
+        t_views += tv.seconds();
+        Timer tm;
+        bundles = 0;  // of the samples so far: the last block's count is the sequence's
+        std::vector<CloudPoint> now = back_project(samples, cams, so, pixel, &bundles);
+        const double fresh = new_fraction(seq_cloud, now, pixel);
+        seq_cloud = std::move(now);
+        t_match += tm.seconds();
+        report_progress(progress, "views", static_cast<double>(seq * n_views + end) / (o.sequences * n_views));
+        const bool enough_span = used * o.step_deg >= 2.0 * o.min_span_deg;
+        if (o.stop_rule && enough_span && start > 0 && fresh < o.stop_new_fraction) break;
+      }
+      result.stats.bundles += bundles;
+      result.stats.row_samples += static_cast<long long>(samples.size());
+      result.stats.views += used;
+      result.stats.views_per_sequence.push_back(used);
+      cloud.insert(cloud.end(), seq_cloud.begin(), seq_cloud.end());
     }
-    result.stats.bundles += bundles;
-    result.stats.row_samples += static_cast<long long>(samples.size());
-    result.stats.views += used;
-    result.stats.views_per_sequence.push_back(used);
-    cloud.insert(cloud.end(), seq_cloud.begin(), seq_cloud.end());
-  }
   };
   // The shape's solid and genus are independent of the views: computed beside them.
   std::optional<detail::SolidProbe> solid;
