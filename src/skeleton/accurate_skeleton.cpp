@@ -11,6 +11,7 @@
 #include <cmath>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <numeric>
 #include <queue>
@@ -951,17 +952,25 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
       S.cams = rotation_sequence(e, center, S.pixel, o.resolution, o.step_deg, n_views);
       S.slices = std::make_unique<detail::RowSlices>(shape, S.cams.front());
     });
-    for (int seq = 0; seq < o.sequences; ++seq) {
+    // The sequences are independent until their clouds are merged (in sequence order).
+    struct SequenceRun {
+      AccurateSkeletonStats stats;
+      std::vector<CloudPoint> cloud;
+      double t_views = 0.0, t_match = 0.0;
+    };
+    std::vector<SequenceRun> runs(sequences.size());
+    std::mutex progress_mutex;
+    int views_done = 0;
+    tbb::parallel_for(0, o.sequences, [&](int seq) {
       const Sequence& S = sequences[static_cast<std::size_t>(seq)];
+      SequenceRun& run = runs[static_cast<std::size_t>(seq)];
       const double pixel = S.pixel;
-      pixel_ref = std::max(pixel_ref, pixel);
       const std::vector<OrthoCamera>& cams = S.cams;
       AccurateSkeletonOptions so = o;
       so.matching.first_link_px =
           std::max(so.matching.delta_px, S.rho / pixel * o.step_deg * M_PI / 180.0 + so.matching.delta_px);
       const detail::RowSlices& slices = *S.slices;
       std::vector<RowSample> samples;
-      std::vector<CloudPoint> seq_cloud;
       int used = 0, bundles = 0;
       for (int start = 0; start < n_views; start += o.stop_block) {
         Timer tv;
@@ -971,29 +980,46 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
           data[static_cast<std::size_t>(k - start)] = analyse_view(slices, cams[static_cast<std::size_t>(k)], k, o);
         });
         for (ViewData& d : data) {
-          result.stats.symmetry_points += d.sls;
-          result.stats.kept_points += d.kept;
-          result.stats.unique_points += d.unique;
-          result.stats.occlusion_free_points += d.free;
+          run.stats.symmetry_points += d.sls;
+          run.stats.kept_points += d.kept;
+          run.stats.unique_points += d.unique;
+          run.stats.occlusion_free_points += d.free;
           samples.insert(samples.end(), d.samples.begin(), d.samples.end());
         }
-        used = end;
-        t_views += tv.seconds();
+        run.t_views += tv.seconds();
         Timer tm;
         bundles = 0;  // of the samples so far: the last block's count is the sequence's
         std::vector<CloudPoint> now = back_project(samples, cams, so, pixel, &bundles);
-        const double fresh = new_fraction(seq_cloud, now, pixel);
-        seq_cloud = std::move(now);
-        t_match += tm.seconds();
-        report_progress(progress, "views", static_cast<double>(seq * n_views + end) / (o.sequences * n_views));
+        const double fresh = new_fraction(run.cloud, now, pixel);
+        run.cloud = std::move(now);
+        run.t_match += tm.seconds();
+        {
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          views_done += end - used;
+          report_progress(progress, "views", static_cast<double>(views_done) / (o.sequences * n_views));
+        }
+        used = end;
         const bool enough_span = used * o.step_deg >= 2.0 * o.min_span_deg;
         if (o.stop_rule && enough_span && start > 0 && fresh < o.stop_new_fraction) break;
       }
-      result.stats.bundles += bundles;
-      result.stats.row_samples += static_cast<long long>(samples.size());
-      result.stats.views += used;
-      result.stats.views_per_sequence.push_back(used);
-      cloud.insert(cloud.end(), seq_cloud.begin(), seq_cloud.end());
+      run.stats.bundles = bundles;
+      run.stats.row_samples = static_cast<long long>(samples.size());
+      run.stats.views = used;
+    });
+    for (std::size_t seq = 0; seq < runs.size(); ++seq) {
+      const SequenceRun& run = runs[seq];
+      pixel_ref = std::max(pixel_ref, sequences[seq].pixel);
+      result.stats.symmetry_points += run.stats.symmetry_points;
+      result.stats.kept_points += run.stats.kept_points;
+      result.stats.unique_points += run.stats.unique_points;
+      result.stats.occlusion_free_points += run.stats.occlusion_free_points;
+      result.stats.bundles += run.stats.bundles;
+      result.stats.row_samples += run.stats.row_samples;
+      result.stats.views += run.stats.views;
+      result.stats.views_per_sequence.push_back(run.stats.views);
+      t_views += run.t_views;
+      t_match += run.t_match;
+      cloud.insert(cloud.end(), run.cloud.begin(), run.cloud.end());
     }
   };
   // The shape's solid and genus are independent of the views: computed beside them.
