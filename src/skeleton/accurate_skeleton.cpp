@@ -260,6 +260,100 @@ double new_fraction(const std::vector<CloudPoint>& before, const std::vector<Clo
   return static_cast<double>(fresh) / static_cast<double>(now.size());
 }
 
+// ---------------------------------------------------------------- rotation sequences
+// One sequence: its cameras and the mesh cut by their row planes.
+struct Sequence {
+  double rho = 0.0;    // largest distance of the shape from the rotation axis
+  double pixel = 0.0;  // world size of a pixel
+  std::vector<OrthoCamera> cams;
+  std::unique_ptr<detail::RowSlices> slices;
+};
+
+Sequence make_sequence(const TriMesh& shape, const Vec3& centroid, const Vec3& e, const AccurateSkeletonOptions& o,
+                       int n_views) {
+  Sequence S;
+  // Frame: image covers every projection of the sequence.
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (int v = 0; v < shape.n_vertices(); ++v) {
+    const Vec3 d = shape.vertex(v) - centroid;
+    const double h = d.dot(e);
+    lo = std::min(lo, h);
+    hi = std::max(hi, h);
+    S.rho = std::max(S.rho, (d - h * e).norm());
+  }
+  const Vec3 center = centroid + 0.5 * (lo + hi) * e;
+  const double extent = std::max(2.0 * S.rho, hi - lo);
+  S.pixel = extent / (o.resolution * (1.0 - 2.0 * o.margin));
+  S.cams = rotation_sequence(e, center, S.pixel, o.resolution, o.step_deg, n_views);
+  S.slices = std::make_unique<detail::RowSlices>(shape, S.cams.front());
+  return S;
+}
+
+// What one sequence adds: its counts and its back-projected cloud.
+struct SequenceRun {
+  AccurateSkeletonStats stats;
+  std::vector<CloudPoint> cloud;
+  double t_views = 0.0, t_match = 0.0;
+};
+
+// Progress over all views, reported by the sequences running in parallel (one at a time).
+class ViewProgress {
+ public:
+  ViewProgress(const ProgressCallback& callback, int total) : callback_(callback), total_(total) {}
+  void add(int views) {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    done_ += views;
+    report_progress(callback_, "views", static_cast<double>(done_) / total_);
+  }
+
+ private:
+  const ProgressCallback& callback_;
+  int total_ = 1;
+  int done_ = 0;
+  std::mutex mutex_;
+};
+
+// The views of one sequence in blocks of `stop_block` (a block's views in parallel), the
+// cloud back-projected after each block, until the stop rule says a block added nothing new.
+SequenceRun run_sequence(const Sequence& S, int n_views, const AccurateSkeletonOptions& o, ViewProgress& progress) {
+  SequenceRun run;
+  AccurateSkeletonOptions so = o;
+  so.matching.first_link_px =
+      std::max(so.matching.delta_px, S.rho / S.pixel * o.step_deg * M_PI / 180.0 + so.matching.delta_px);
+  std::vector<RowSample> samples;
+  int used = 0, bundles = 0;
+  for (int start = 0; start < n_views; start += o.stop_block) {
+    Timer tv;
+    const int end = std::min(n_views, start + o.stop_block);
+    std::vector<ViewData> data(static_cast<std::size_t>(end - start));
+    tbb::parallel_for(start, end, [&](int k) {
+      data[static_cast<std::size_t>(k - start)] = analyse_view(*S.slices, S.cams[static_cast<std::size_t>(k)], k, o);
+    });
+    for (ViewData& d : data) {
+      run.stats.symmetry_points += d.sls;
+      run.stats.kept_points += d.kept;
+      run.stats.unique_points += d.unique;
+      run.stats.occlusion_free_points += d.free;
+      samples.insert(samples.end(), d.samples.begin(), d.samples.end());
+    }
+    run.t_views += tv.seconds();
+    Timer tm;
+    bundles = 0;  // of the samples so far: the last block's count is the sequence's
+    std::vector<CloudPoint> now = back_project(samples, S.cams, so, S.pixel, &bundles);
+    const double fresh = new_fraction(run.cloud, now, S.pixel);
+    run.cloud = std::move(now);
+    run.t_match += tm.seconds();
+    progress.add(end - used);
+    used = end;
+    const bool enough_span = used * o.step_deg >= 2.0 * o.min_span_deg;
+    if (o.stop_rule && enough_span && start > 0 && fresh < o.stop_new_fraction) break;
+  }
+  run.stats.bundles = bundles;
+  run.stats.row_samples = static_cast<long long>(samples.size());
+  run.stats.views = used;
+  return run;
+}
+
 Eigen::Matrix3d pca_axes(const TriMesh& m, Vec3& centroid) {
   // Area-weighted covariance of the surface (triangle centroids).
   double area = 0.0;
@@ -927,86 +1021,16 @@ AccurateSkeletonResult compute_accurate_skeleton(const TriMesh& shape, const Acc
   double pixel_ref = 0.0;
   double t_views = 0.0, t_match = 0.0;
   const auto run_views = [&] {
-    // The sequences' frames and cross-sections (independent: cut in parallel).
-    struct Sequence {
-      double rho = 0.0, pixel = 0.0;
-      std::vector<OrthoCamera> cams;
-      std::unique_ptr<detail::RowSlices> slices;
-    };
     std::vector<Sequence> sequences(static_cast<std::size_t>(o.sequences));
-    tbb::parallel_for(0, o.sequences, [&](int seq) {
-      const Vec3 e = axes.col(seq);
-      Sequence& S = sequences[static_cast<std::size_t>(seq)];
-      // Frame: image covers every projection of the sequence.
-      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-      for (int v = 0; v < shape.n_vertices(); ++v) {
-        const Vec3 d = shape.vertex(v) - centroid;
-        const double h = d.dot(e);
-        lo = std::min(lo, h);
-        hi = std::max(hi, h);
-        S.rho = std::max(S.rho, (d - h * e).norm());
-      }
-      const Vec3 center = centroid + 0.5 * (lo + hi) * e;
-      const double extent = std::max(2.0 * S.rho, hi - lo);
-      S.pixel = extent / (o.resolution * (1.0 - 2.0 * o.margin));
-      S.cams = rotation_sequence(e, center, S.pixel, o.resolution, o.step_deg, n_views);
-      S.slices = std::make_unique<detail::RowSlices>(shape, S.cams.front());
+    tbb::parallel_for(0, o.sequences, [&](int seq) {  // independent: cut in parallel
+      sequences[static_cast<std::size_t>(seq)] = make_sequence(shape, centroid, axes.col(seq), o, n_views);
     });
-    // The sequences are independent until their clouds are merged (in sequence order).
-    struct SequenceRun {
-      AccurateSkeletonStats stats;
-      std::vector<CloudPoint> cloud;
-      double t_views = 0.0, t_match = 0.0;
-    };
     std::vector<SequenceRun> runs(sequences.size());
-    std::mutex progress_mutex;
-    int views_done = 0;
-    tbb::parallel_for(0, o.sequences, [&](int seq) {
-      const Sequence& S = sequences[static_cast<std::size_t>(seq)];
-      SequenceRun& run = runs[static_cast<std::size_t>(seq)];
-      const double pixel = S.pixel;
-      const std::vector<OrthoCamera>& cams = S.cams;
-      AccurateSkeletonOptions so = o;
-      so.matching.first_link_px =
-          std::max(so.matching.delta_px, S.rho / pixel * o.step_deg * M_PI / 180.0 + so.matching.delta_px);
-      const detail::RowSlices& slices = *S.slices;
-      std::vector<RowSample> samples;
-      int used = 0, bundles = 0;
-      for (int start = 0; start < n_views; start += o.stop_block) {
-        Timer tv;
-        const int end = std::min(n_views, start + o.stop_block);
-        std::vector<ViewData> data(static_cast<std::size_t>(end - start));
-        tbb::parallel_for(start, end, [&](int k) {
-          data[static_cast<std::size_t>(k - start)] = analyse_view(slices, cams[static_cast<std::size_t>(k)], k, o);
-        });
-        for (ViewData& d : data) {
-          run.stats.symmetry_points += d.sls;
-          run.stats.kept_points += d.kept;
-          run.stats.unique_points += d.unique;
-          run.stats.occlusion_free_points += d.free;
-          samples.insert(samples.end(), d.samples.begin(), d.samples.end());
-        }
-        run.t_views += tv.seconds();
-        Timer tm;
-        bundles = 0;  // of the samples so far: the last block's count is the sequence's
-        std::vector<CloudPoint> now = back_project(samples, cams, so, pixel, &bundles);
-        const double fresh = new_fraction(run.cloud, now, pixel);
-        run.cloud = std::move(now);
-        run.t_match += tm.seconds();
-        {
-          const std::lock_guard<std::mutex> lock(progress_mutex);
-          views_done += end - used;
-          report_progress(progress, "views", static_cast<double>(views_done) / (o.sequences * n_views));
-        }
-        used = end;
-        const bool enough_span = used * o.step_deg >= 2.0 * o.min_span_deg;
-        if (o.stop_rule && enough_span && start > 0 && fresh < o.stop_new_fraction) break;
-      }
-      run.stats.bundles = bundles;
-      run.stats.row_samples = static_cast<long long>(samples.size());
-      run.stats.views = used;
+    ViewProgress view_progress(progress, o.sequences * n_views);
+    tbb::parallel_for(0, o.sequences, [&](int seq) {  // independent until the clouds are merged
+      runs[static_cast<std::size_t>(seq)] = run_sequence(sequences[static_cast<std::size_t>(seq)], n_views, o, view_progress);
     });
-    for (std::size_t seq = 0; seq < runs.size(); ++seq) {
+    for (std::size_t seq = 0; seq < runs.size(); ++seq) {  // merged in sequence order
       const SequenceRun& run = runs[seq];
       pixel_ref = std::max(pixel_ref, sequences[seq].pixel);
       result.stats.symmetry_points += run.stats.symmetry_points;
