@@ -9,7 +9,9 @@
 //                                              grid.mesh: the same hexes in grid units) and prints one JSON line (SJ, inverted hexes, Hausdorff,
 //                                              moves kept by the smoothing passes); POLYSKEL_DEBUG=1 logs each pass
 // KEY: hex_count, padding, slide_reach, sweeps, threshold, worst_reach, fidelity, rings, quality, no_sliding (=1),
-// search_rounds, surface_theta (the surface map improvement's area weight; map mode takes KEY=VALUE after CACHE too).
+// search_rounds, surface_theta (the surface map improvement's area weight), exact_location (1: grid points located in
+// the PolyCube tets through the exact inverse of the quantisation; map mode takes KEY=VALUE after CACHE too).
+//   polycut_hex_stages check CACHE               whether the PolyCube surface of CACHE self-intersects
 #include <fmt/core.h>
 
 #include <cstdint>
@@ -25,6 +27,7 @@
 #include "polyskel/io/volume_io.h"
 #include "polyskel/polycut/polycube_volume.h"
 #include "polyskel/polycut/polycut_labeling.h"
+#include "polycut/detail/self_intersection.h"
 
 namespace {
 
@@ -95,6 +98,7 @@ void apply_option(polycut::PolycubeVolumeOptions& o, const std::string& key, dou
   else if (key == "quality") o.hex_smoothing.quality_threshold = value;
   else if (key == "no_sliding") o.hex_smoothing.slide_boundary = value == 0.0;
   else if (key == "surface_theta") o.surface_map.surface_energy.theta = value;
+  else if (key == "exact_location") o.hex_meshing.locate_in_polycube = value != 0.0;
   else if (key == "search_rounds") o.hex_smoothing.search_rounds = static_cast<int>(value);
   else throw InvalidInputError("unknown option " + key);
 }
@@ -115,6 +119,14 @@ int run(int argc, char** argv) {
     }
     options.build_hex_mesh = false;
     store_map(polycut::run_polycube_volume(labelled.surface, labelled.labels, options), argv[4]);
+    return 0;
+  }
+  if (mode == "check" && argc >= 3) {
+    const polycut::PolycubeVolumeResult r = load_map(argv[2]);
+    TriMesh pc{r.polycube_tets.V.topRows(r.surface.n_vertices()), r.surface.F};
+    const auto hit = polycut::detail::find_self_intersection(pc);
+    if (hit) fmt::print("polycube surface self-intersects: triangles {} and {}\n", hit->first, hit->second);
+    else fmt::print("polycube surface does not self-intersect\n");
     return 0;
   }
   if (mode == "hex" && argc >= 4) {
@@ -142,7 +154,7 @@ int run(int argc, char** argv) {
                r.hex_smoothing.n_worst_hex_moves, r.hex_smoothing.n_fidelity_moves, smoothing);
     return 0;
   }
-  fmt::print(stderr, "usage: {0} map MESH LABELS CACHE | {0} hex CACHE OUTDIR [KEY=VALUE...]\n", argv[0]);
+  fmt::print(stderr, "usage: {0} map MESH LABELS CACHE | {0} hex CACHE OUTDIR [KEY=VALUE...] | {0} check CACHE\n", argv[0]);
   return 2;
 }
 

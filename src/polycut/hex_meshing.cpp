@@ -28,10 +28,13 @@ namespace {
 using TetMatrix = Eigen::Matrix<int, Eigen::Dynamic, 4>;
 
 /// Uniform bins of the integer grid: bin (i, j, k) = cell [i, i+1] x [j, j+1] x [k, k+1], listing
-/// the tets whose bounding box meets it.
+/// the tets whose bounding box (of their quantised vertices Q) meets it. A grid point is located
+/// in the tets at Q, or, with `inverse`, at their PolyCube positions P at grid_to_polycube(g).
 class TetBins {
  public:
-  TetBins(const Eigen::MatrixX3d& Q, const TetMatrix& T) : Q_(Q), T_(T) {
+  TetBins(const Eigen::MatrixX3d& Q, const TetMatrix& T, const Eigen::MatrixX3d* P = nullptr,
+          const PolycubeQuantizationResult* inverse = nullptr)
+      : Q_(P != nullptr ? *P : Q), T_(T), inverse_(inverse) {
     lo_ = Eigen::Vector3i::Constant(std::numeric_limits<int>::max());
     Eigen::Vector3i hi = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());
     for (Eigen::Index v = 0; v < Q.rows(); ++v)
@@ -65,9 +68,10 @@ class TetBins {
   [[nodiscard]] const Eigen::Vector3i& size() const { return size_; }
 
   /// Tet containing p (largest smallest barycentric coordinate) and its barycentric coordinates.
-  std::pair<int, Eigen::Vector4d> locate(const Vec3& p) const {
-    const int i = static_cast<int>(std::floor(p(0))), j = static_cast<int>(std::floor(p(1))),
-              k = static_cast<int>(std::floor(p(2)));
+  std::pair<int, Eigen::Vector4d> locate(const Vec3& g) const {
+    const int i = static_cast<int>(std::floor(g(0))), j = static_cast<int>(std::floor(g(1))),
+              k = static_cast<int>(std::floor(g(2)));
+    const Vec3 p = inverse_ != nullptr ? grid_to_polycube(*inverse_, g) : g;
     int best = -1;
     Eigen::Vector4d best_bary = Eigen::Vector4d::Zero();
     double best_min = -std::numeric_limits<double>::infinity();
@@ -100,8 +104,9 @@ class TetBins {
   [[nodiscard]] size_t bin(int i, int j, int k) const {
     return static_cast<size_t>(((k - lo_(2)) * size_(1) + (j - lo_(1))) * size_(0) + (i - lo_(0)));
   }
-  const Eigen::MatrixX3d& Q_;
+  const Eigen::MatrixX3d& Q_;  // the positions the tets are located at (Q, or P with inverse_)
   const TetMatrix& T_;
+  const PolycubeQuantizationResult* inverse_;
   Eigen::Vector3i lo_, size_;
   std::vector<int> start_, items_;
 };
@@ -115,14 +120,10 @@ constexpr std::array<std::array<int, 4>, 6> kHexFace = {{{0, 3, 2, 1}, {4, 5, 6,
 
 }  // namespace
 
-HexMeshingResult build_hex_mesh(const TetMesh& input_tets, const Eigen::MatrixX3d& quantized, int n_surface_vertices,
-                                const HexMeshingOptions& options) {
-  options.validate();
-  if (quantized.rows() != input_tets.V.rows() || input_tets.T.rows() == 0)
-    throw InvalidInputError("build_hex_mesh: the quantised PolyCube is not of this tet mesh");
-  if (n_surface_vertices <= 0 || n_surface_vertices > input_tets.V.rows())
-    throw InvalidInputError("build_hex_mesh: bad number of surface vertices");
-  const TetBins bins(quantized, input_tets.T);
+namespace {
+
+HexMeshingResult build_hex_mesh_located(const TetMesh& input_tets, const TetBins& bins, int n_surface_vertices,
+                                        const HexMeshingOptions& options) {
   const Eigen::Vector3i lo = bins.lo(), size = bins.size();
   const double tol = options.location_tolerance;
 
@@ -257,6 +258,35 @@ HexMeshingResult build_hex_mesh(const TetMesh& input_tets, const Eigen::MatrixX3
   logger().debug("hex meshing: {} hexes, {} vertices, {} boundary quads, {} unlocated vertices", hexes.size(),
                  n_points, quads.size(), result.n_unlocated_vertices);
   return result;
+}
+
+void check_hex_meshing_inputs(const TetMesh& input_tets, const Eigen::MatrixX3d& positions, int n_surface_vertices,
+                              const HexMeshingOptions& options) {
+  options.validate();
+  if (positions.rows() != input_tets.V.rows() || input_tets.T.rows() == 0)
+    throw InvalidInputError("build_hex_mesh: the quantised PolyCube is not of this tet mesh");
+  if (n_surface_vertices <= 0 || n_surface_vertices > input_tets.V.rows())
+    throw InvalidInputError("build_hex_mesh: bad number of surface vertices");
+}
+
+}  // namespace
+
+HexMeshingResult build_hex_mesh(const TetMesh& input_tets, const Eigen::MatrixX3d& quantized, int n_surface_vertices,
+                                const HexMeshingOptions& options) {
+  check_hex_meshing_inputs(input_tets, quantized, n_surface_vertices, options);
+  return build_hex_mesh_located(input_tets, TetBins(quantized, input_tets.T), n_surface_vertices, options);
+}
+
+HexMeshingResult build_hex_mesh(const TetMesh& input_tets, const Eigen::MatrixX3d& polycube_positions,
+                                const PolycubeQuantizationResult& quantization, int n_surface_vertices,
+                                const HexMeshingOptions& options) {
+  check_hex_meshing_inputs(input_tets, polycube_positions, n_surface_vertices, options);
+  // The bins hold each tet by the box of its vertices' exact images (not the untangled V).
+  Eigen::MatrixX3d exact_images(polycube_positions.rows(), 3);
+  for (Eigen::Index v = 0; v < polycube_positions.rows(); ++v)
+    exact_images.row(v) = polycube_to_grid(quantization, polycube_positions.row(v).transpose()).transpose();
+  return build_hex_mesh_located(input_tets, TetBins(exact_images, input_tets.T, &polycube_positions, &quantization),
+                                n_surface_vertices, options);
 }
 
 }  // namespace polyskel::polycut

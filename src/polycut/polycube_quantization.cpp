@@ -33,6 +33,18 @@ double remap(double value, const std::vector<double>& x, const std::vector<int>&
   return q[i - 1] + t * (q[i] - q[i - 1]);
 }
 
+/// f_a^-1: piecewise linear through (q[i], x[i]), slope H outside; exactly x[i] at q[i].
+double unmap(double g, const std::vector<double>& x, const std::vector<int>& q, double h) {
+  if (x.empty()) return g * h;
+  if (g <= q.front()) return x.front() + (g - q.front()) * h;
+  if (g >= q.back()) return x.back() + (g - q.back()) * h;
+  const auto it = std::upper_bound(q.begin(), q.end(), g);
+  const auto i = static_cast<size_t>(it - q.begin());  // q[i-1] <= g < q[i]
+  if (g == q[i - 1]) return x[i - 1];
+  const double t = (g - q[i - 1]) / (q[i] - q[i - 1]);
+  return x[i - 1] + t * (x[i] - x[i - 1]);
+}
+
 struct Quantized {
   std::array<std::vector<int>, 3> q;
   int n_shifted = 0;
@@ -68,6 +80,22 @@ double total_volume(const Eigen::MatrixX3d& V, const Eigen::Matrix<int, Eigen::D
 }
 
 }  // namespace
+
+Vec3 grid_to_polycube(const PolycubeQuantizationResult& quantized, const Vec3& g) {
+  Vec3 p;
+  for (size_t a = 0; a < 3; ++a)
+    p(static_cast<Eigen::Index>(a)) = unmap(g(static_cast<Eigen::Index>(a)), quantized.plane_coordinates[a],
+                                           quantized.grid_coordinates[a], quantized.hex_size);
+  return p;
+}
+
+Vec3 polycube_to_grid(const PolycubeQuantizationResult& quantized, const Vec3& p) {
+  Vec3 g;
+  for (size_t a = 0; a < 3; ++a)
+    g(static_cast<Eigen::Index>(a)) = remap(p(static_cast<Eigen::Index>(a)), quantized.plane_coordinates[a],
+                                           quantized.grid_coordinates[a], quantized.hex_size);
+  return g;
+}
 
 PolycubeQuantizationResult quantize_polycube(const TetMesh& polycube, const Eigen::MatrixX3i& F,
                                              const Labeling& labeling, const std::vector<PolycubePlane>& planes,

@@ -59,7 +59,10 @@ void build_polycube_hex_mesh(PolycubeVolumeResult& result, const PolycubeVolumeO
   result.times.emplace_back("quantisation", timer.seconds());
   timer.reset();
   report_progress(progress, "hex meshing", 0.0);
-  result.hex = build_hex_mesh(result.tets, result.quantized.V, result.surface.n_vertices(), options.hex_meshing);
+  result.hex = options.hex_meshing.locate_in_polycube
+                   ? build_hex_mesh(result.tets, result.polycube_tets.V, result.quantized, result.surface.n_vertices(),
+                                    options.hex_meshing)
+                   : build_hex_mesh(result.tets, result.quantized.V, result.surface.n_vertices(), options.hex_meshing);
   result.times.emplace_back("hex meshing", timer.seconds());
   timer.reset();
   const HexBoundarySupport support{result.surface, result.labeling, result.chart_of_face, result.hex.grid_V};

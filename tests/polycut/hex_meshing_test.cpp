@@ -64,6 +64,33 @@ INSTANTIATE_TEST_SUITE_P(Shapes, HexMeshOnShape, ::testing::Range(0, 5),
                            return test::volume_test_shapes()[static_cast<size_t>(param_info.param)].name;
                          });
 
+TEST_P(HexMeshOnShape, locating_in_the_polycube_through_the_exact_inverse_gives_the_same_grid) {
+  const test::VolumeTestShape shape = test::volume_test_shapes()[static_cast<size_t>(GetParam())];
+  SCOPED_TRACE(shape.name);
+  const Labeling labeling = test::closest_axis_labeling(shape.mesh);
+  PolycubeVolumeOptions options = small_hex_options();
+  options.build_hex_mesh = false;
+  PolycubeVolumeResult located = run_polycube_volume(shape.mesh, labeling, options);
+  PolycubeVolumeResult exact = located;
+  build_polycube_hex_mesh(located, options);
+  options.hex_meshing.locate_in_polycube = true;
+  build_polycube_hex_mesh(exact, options);
+  // The inverse of the separable map is exact at the plane integers and between them.
+  for (Eigen::Index v = 0; v < exact.polycube_tets.V.rows(); v += 7) {
+    const Vec3 p = exact.polycube_tets.V.row(v).transpose();
+    EXPECT_LE((grid_to_polycube(exact.quantized, polycube_to_grid(exact.quantized, p)) - p).norm(),
+              1e-12 * exact.input_diagonal);
+  }
+  // Same cells (the exact image of the PolyCube is the union of its quantised cells), positive
+  // hexes, boundary on the input.
+  EXPECT_EQ(exact.hex.hexes.H.rows(), located.hex.hexes.H.rows());
+  EXPECT_EQ(exact.hex.n_unlocated_vertices, 0);
+  EXPECT_EQ(exact.hex_quality.n_inverted, 0);
+  EXPECT_GT(exact.hex_quality.min, 0.0);
+  EXPECT_LE(exact.hausdorff.boundary_vertices_to_surface, 1e-9 * exact.input_diagonal);
+  EXPECT_LE(exact.hausdorff_rel, 0.05);
+}
+
 TEST(HexMesh, explicit_hex_size_on_a_unit_box_gives_its_volume_in_cells) {
   const TriMesh box = test::voxel_surface({{0, 0, 0}}, 3);
   const Labeling labeling = test::closest_axis_labeling(box);

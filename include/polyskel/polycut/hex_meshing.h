@@ -35,6 +35,13 @@ struct HexMeshingOptions {
   /// map improvement and the hex smoothing (which moves the inner copies): measured on spot (same
   /// labelling) inverted hexes 2 -> 0, SJ min -0.034 -> 0.041, 1st percentile 0.18 -> 0.51.
   double padding = 0.3;
+  /// run_polycube_volume: locate the grid points in the PolyCube tets through the exact inverse of
+  /// the quantisation (the second build_hex_mesh) rather than in the quantised tets. Not in the
+  /// thesis. Off by default (session 9, same maps): armadillo c = 4.5 inverted hexes 36 -> 0 (SJ
+  /// min -0.029 -> 0.090) but Hausdorff 2.22 -> 2.58%, spot 0.96 -> 1.10%, and bimba's SJ min
+  /// 0.330 -> 0.226: a plane gap much thinner than H becomes one layer of flat hexes, where the
+  /// straight quantised tets smear it over the tets that straddle it.
+  bool locate_in_polycube = false;
   /// @throws InvalidInputError naming the field.
   void validate() const;
 };
@@ -51,6 +58,18 @@ struct HexMeshingResult {
 /// rows that are surface vertices.
 /// @throws InvalidInputError on mismatched sizes or options; SolverError when no cell is inside.
 HexMeshingResult build_hex_mesh(const TetMesh& input_tets, const Eigen::MatrixX3d& quantized, int n_surface_vertices,
+                                const HexMeshingOptions& options = {});
+
+/// The same, each grid point g located in the PolyCube tets themselves (`polycube_positions`,
+/// rows as input_tets.V) at grid_to_polycube(quantization, g), the exact inverse of the
+/// quantisation, instead of in the straight tets through the quantised vertices. Why: the
+/// separable map is not affine on a tet that straddles a plane with different slopes on its two
+/// sides, so the straight quantised tet can invert (bimba c = 4: 17 after untangling, armadillo
+/// more) and the grid points there are located in the wrong tets; its inverse is affine on every
+/// grid cell, so the hexes inherit only the volume map. The tets are binned by the bounding box of
+/// their quantised vertices, which contains their exact image (the map is monotone per axis).
+HexMeshingResult build_hex_mesh(const TetMesh& input_tets, const Eigen::MatrixX3d& polycube_positions,
+                                const PolycubeQuantizationResult& quantization, int n_surface_vertices,
                                 const HexMeshingOptions& options = {});
 
 }  // namespace polyskel::polycut

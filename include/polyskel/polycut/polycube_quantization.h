@@ -51,6 +51,15 @@ struct PolycubeQuantizationResult {
   int n_flipped_faces = 0;  ///< surface triangles no longer facing their label direction
 };
 
+/// The inverse of the quantisation's separable map at a point g in grid units: per axis, the
+/// piecewise-linear f_a^-1 through (integer, plane coordinate), exactly the plane coordinate at a
+/// plane's integer. Between two consecutive integers of an axis f_a^-1 is affine, so on every grid
+/// cell the inverse is one affine map (a cell never straddles a plane).
+Vec3 grid_to_polycube(const PolycubeQuantizationResult& quantized, const Vec3& g);
+/// The separable map itself (PolyCube coordinates -> grid units), as applied to the vertices
+/// before the untangling of PolycubeQuantizationResult::V.
+Vec3 polycube_to_grid(const PolycubeQuantizationResult& quantized, const Vec3& p);
+
 /// Quantises the PolyCube `polycube` (tets at PolyCube positions, the first `surface.F`-indexed
 /// rows on its surface) whose planes are `planes`.
 /// @throws InvalidInputError on bad options or when the PolyCube has no volume.
