@@ -69,7 +69,9 @@ nlohmann::json to_json(const SkeletonCommandOptions& o, const skeleton::Skeleton
                     {"loops_closed", n.loops_closed},
                     {"trimmed_tips", n.trimmed_tips},
                     {"roughness_ratio", n.roughness_ratio},
-                    {"noisy_parts", n.noisy_parts}};
+                    {"noisy_parts", n.noisy_parts},
+                    {"denoising_steps", n.denoising_steps},
+                    {"denoised_roughness_ratio", n.denoised_roughness_ratio}};
   return {{"input", o.input},
           {"output", o.output},
           {"method", o.method},
@@ -140,6 +142,10 @@ void register_skeleton(CLI::App& app, const GlobalOptions& /*global*/) {
       ->capture_default_str();
   command->add_option("--noise-prune", o->naive.noise_prune,
                       "noisy meshes: pruning slack of the perceptual core, in units of the coarse roughness")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+  command->add_option("--noise-residual", o->naive.noise_residual,
+                      "noisy meshes: smooth the surface until its vertex noise is this many pixels (0: off)")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
   command->add_flag("!--no-solid", o->naive.carve_solid, "use the visual hull only (thesis), not the mesh's solid");

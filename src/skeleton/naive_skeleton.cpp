@@ -12,6 +12,7 @@
 #include <map>
 
 #include "detail/shape_parts.h"
+#include "detail/surface_noise.h"
 #include "detail/voxel_topology.h"
 #include "polyskel/core/error.h"
 #include "polyskel/core/log.h"
@@ -44,6 +45,8 @@ void NaiveSkeletonOptions::validate() const {
     fail(fmt::format("noise_min_roughness must be in [0, 10] (got {})", noise_min_roughness));
   if (!(noise_smoothing >= 0.0 && noise_smoothing <= 10.0))
     fail(fmt::format("noise_smoothing must be in [0, 10] (got {})", noise_smoothing));
+  if (!(noise_residual >= 0.0 && noise_residual <= 100.0))
+    fail(fmt::format("noise_residual must be in [0, 100] (got {})", noise_residual));
   if (!(noise_prune >= 0.0 && noise_prune <= 100.0)) fail(fmt::format("noise_prune must be in [0, 100] (got {})", noise_prune));
   if (!(hole_scale >= 0.0 && hole_scale <= 100.0)) fail(fmt::format("hole_scale must be in [0, 100] (got {})", hole_scale));
   if (!(min_component_fraction >= 0.0 && min_component_fraction <= 1.0))
@@ -221,9 +224,8 @@ class PartSkeletonizer {
     const std::vector<Vec3> directions = hemisphere_directions(o_.hemisphere_subdivisions);
     stats_.views = static_cast<int>(directions.size());
     Timer t;
-    std::vector<StereoPair> pairs(directions.size());
-    tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t k) { pairs[k] = stereo_pair(directions[k]); });
-    const double prune_slack = denoise_silhouettes(pairs);
+    std::vector<StereoPair> pairs = stereo_pairs(directions);
+    const double prune_slack = denoise(directions, pairs);
     stats_.silhouettes += 2 * static_cast<int>(pairs.size());
     add_time("silhouettes", t.seconds());
     report_progress(progress, "skeleton", 0.3);
@@ -333,25 +335,74 @@ class PartSkeletonizer {
     return r[r.size() / 2];
   }
 
-  // Noisy surfaces (see NaiveSkeletonOptions::noise_ratio): the silhouettes are smoothed at the
-  // scale where their roughness stopped growing. Returns the pruning slack of the perceptual core
-  // (the noise's reach in model units), 0 when the part is not noisy.
-  double denoise_silhouettes(std::vector<StereoPair>& pairs) {
-    if (points_ || !(o_.noise_ratio > 0.0) || pairs.empty()) return 0.0;
+  std::vector<StereoPair> stereo_pairs(const std::vector<Vec3>& directions) const {
+    std::vector<StereoPair> pairs(directions.size());
+    tbb::parallel_for(std::size_t{0}, pairs.size(), [&](std::size_t k) { pairs[k] = stereo_pair(directions[k]); });
+    return pairs;
+  }
+
+  // The scale of the roughness test (see NaiveSkeletonOptions::noise_ratio), in pixels.
+  [[nodiscard]] double roughness_sigma_px() const {
     const double edge_px = geometry::mean_edge_length(local_) / scales_.pixel_size;
-    const double sigma = std::max(1.0, std::min(scales_.voxel_size / scales_.pixel_size, 0.5 * edge_px));
-    const double fine = median_roughness(pairs, sigma), coarse = median_roughness(pairs, 2.0 * sigma);
-    const double ratio = coarse > 0.0 ? fine / coarse : 0.0;
-    stats_.roughness_ratio = std::max(stats_.roughness_ratio, ratio);
-    if (ratio <= o_.noise_ratio || fine < o_.noise_min_roughness) return 0.0;
+    return std::max(1.0, std::min(scales_.voxel_size / scales_.pixel_size, 0.5 * edge_px));
+  }
+
+  struct Roughness {
+    double fine = 0.0, coarse = 0.0;
+    [[nodiscard]] double ratio() const { return coarse > 0.0 ? fine / coarse : 0.0; }
+  };
+
+  [[nodiscard]] Roughness roughness(const std::vector<StereoPair>& pairs, double sigma_px) const {
+    return {median_roughness(pairs, sigma_px), median_roughness(pairs, 2.0 * sigma_px)};
+  }
+
+  [[nodiscard]] bool noisy(const Roughness& r) const {
+    return r.ratio() > o_.noise_ratio && r.fine >= o_.noise_min_roughness;
+  }
+
+  // Noisy surfaces (see NaiveSkeletonOptions::noise_ratio and noise_residual): first the surface
+  // is smoothed until its vertex noise is below noise_residual pixels and the silhouettes are
+  // drawn again; then they are smoothed at the scale where their roughness stopped growing.
+  // Returns the pruning slack of the perceptual core (the reach of the noise left, in model
+  // units), 0 when the part is not noisy.
+  double denoise(const std::vector<Vec3>& directions, std::vector<StereoPair>& pairs) {
+    if (points_ || !(o_.noise_ratio > 0.0) || pairs.empty()) return 0.0;
+    double sigma = roughness_sigma_px();
+    Roughness r = roughness(pairs, sigma);
+    stats_.roughness_ratio = std::max(stats_.roughness_ratio, r.ratio());
+    if (!noisy(r)) return 0.0;
     ++stats_.noisy_parts;
+    if (o_.noise_residual > 0.0 && denoise_surface()) {
+      // The silhouettes are drawn again; what is left of the noise is measured on them (the
+      // smoothing and the pruning slack below shrink with it).
+      pairs = stereo_pairs(directions);
+      sigma = roughness_sigma_px();
+      r = roughness(pairs, sigma);
+      stats_.denoised_roughness_ratio = std::max(stats_.denoised_roughness_ratio, r.ratio());
+    }
     tbb::parallel_for(std::size_t{0}, 2 * pairs.size(), [&](std::size_t k) {
       StereoPair& p = pairs[k / 2];
       MaskImage& s = p.silhouette[k % 2];
       s = smooth_mask(s, o_.noise_smoothing * sigma);
       fill_sampling_holes(s, p.camera[k % 2]);
     });
-    return o_.noise_prune * coarse * scales_.pixel_size;
+    return o_.noise_prune * r.coarse * scales_.pixel_size;
+  }
+
+  // Vertex noise (detail::vertex_noise_sigma) smoothed down to noise_residual pixels with
+  // uniform Laplacian steps (lambda 1/2: the damped umbrella step, stable on any triangulation).
+  // Returns false when the estimate is already below it (nothing done).
+  bool denoise_surface() {
+    constexpr double kLambda = 0.5;
+    const detail::VertexRing ring = detail::vertex_ring(local_);
+    const double sigma = detail::vertex_noise_sigma(local_, ring);
+    const int steps = detail::denoising_steps(sigma, o_.noise_residual * scales_.pixel_size, kLambda);
+    logger().debug("naive skeleton: vertex noise {:.3g} ({:.2f} px), {} smoothing steps", sigma,
+                   sigma / scales_.pixel_size, steps);
+    if (steps == 0) return false;
+    detail::laplacian_smooth_vertices(local_, ring, steps, kLambda);
+    stats_.denoising_steps = std::max(stats_.denoising_steps, steps);
+    return true;
   }
 
   // §5.1.1: the second camera looks along the least principal component of the first

@@ -9,9 +9,11 @@
 
 #include "polyskel/core/error.h"
 #include "polyskel/core/parallel.h"
+#include "polyskel/geometry/mesh_measures.h"
 #include "polyskel/geometry/topology_report.h"
 #include "polyskel/skeleton/perceptual_skeleton.h"
 #include "skeleton/detail/shape_parts.h"
+#include "skeleton/detail/surface_noise.h"
 #include "skeleton/detail/voxel_topology.h"
 #include "support/shapes.h"
 
@@ -204,6 +206,36 @@ TriMesh with_vertex_noise(TriMesh mesh, double sigma_rel, std::uint64_t seed) {
   return mesh;
 }
 
+// RMS distance of the vertices from the capsule's surface (radius r around the segment).
+double rms_off_capsule(const TriMesh& mesh, double r, double half_length) {
+  double sum = 0.0;
+  for (int v = 0; v < mesh.n_vertices(); ++v) {
+    const double d = distance_to_segment(mesh.vertex(v), Vec3(-half_length, 0, 0), Vec3(half_length, 0, 0)) - r;
+    sum += d * d;
+  }
+  return std::sqrt(sum / mesh.n_vertices());
+}
+
+TEST(SurfaceNoise, vertex_noise_is_estimated_and_smoothed_down_to_the_residual) {
+  const TriMesh clean = test::capsule(0.3, 1.2, 96);
+  const detail::VertexRing ring = detail::vertex_ring(clean);
+  const double diagonal = geometry::bounding_box(clean.V).diagonal();
+  const double sigma = 0.005 * diagonal;
+  TriMesh noisy = with_vertex_noise(clean, 0.005, 3);
+  const double estimate = detail::vertex_noise_sigma(noisy, ring);
+  EXPECT_GT(estimate, 0.85 * sigma);
+  EXPECT_LT(estimate, 1.15 * sigma);
+  EXPECT_LT(detail::vertex_noise_sigma(clean, ring), 0.25 * sigma);  // curvature only
+  // Noise off the surface before: sigma (its normal component); after smoothing to sigma / 4:
+  // about that, plus the shrinkage of the round surface.
+  EXPECT_GT(rms_off_capsule(noisy, 0.3, 1.2), 0.8 * sigma);
+  const int steps = detail::denoising_steps(estimate, 0.25 * estimate, 0.5);
+  EXPECT_EQ(steps, static_cast<int>(std::ceil(15.0 / (4.0 * M_PI / std::sqrt(3.0) * 0.5))));
+  detail::laplacian_smooth_vertices(noisy, ring, steps, 0.5);
+  EXPECT_LT(rms_off_capsule(noisy, 0.3, 1.2), 0.4 * sigma);
+  EXPECT_EQ(detail::denoising_steps(sigma, 2.0 * sigma, 0.5), 0);
+}
+
 TEST(NaiveSkeleton, noisy_capsule_is_detected_and_stays_one_branch) {
   const TriMesh clean = test::capsule(0.3, 1.2, 96);
   const auto c = compute_naive_skeleton(clean, test_options());
@@ -212,6 +244,7 @@ TEST(NaiveSkeleton, noisy_capsule_is_detected_and_stays_one_branch) {
   const TriMesh noisy = with_vertex_noise(clean, 0.005, 7);
   const auto n = compute_naive_skeleton(noisy, test_options());
   EXPECT_EQ(n.stats.noisy_parts, 1);
+  EXPECT_EQ(n.stats.denoising_steps, 0);  // the surface smoothing is opt-in (noise_residual)
   const auto s = compute_stats(n.graph);
   EXPECT_EQ(s.components, 1);
   EXPECT_EQ(s.loops, 0);

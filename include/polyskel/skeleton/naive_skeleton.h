@@ -109,6 +109,19 @@ struct NaiveSkeletonOptions {
   double noise_min_roughness = 0.02;  ///< pixels; see noise_ratio
   double noise_smoothing = 0.75;      ///< smoothing sigma in units of 2 sigma; see noise_ratio
   double noise_prune = 6.0;           ///< pruning slack in units of the coarse roughness; see noise_ratio
+  /// Noisy meshes: before any silhouette smoothing, the surface itself is smoothed (uniform
+  /// Laplacian steps, detail::laplacian_smooth_vertices) until its estimated vertex noise
+  /// (detail::vertex_noise_sigma) is averaged down to noise_residual pixels, and the silhouettes
+  /// are drawn again; the silhouette smoothing and pruning slack above then follow the roughness
+  /// measured on them (what is left of the noise). Reason: a noisy surface's silhouette is the union of its spikes, so every part
+  /// swells by the noise's reach and gaps narrower than twice that close (the horse's ears, about
+  /// two noise deviations thick, merged into one); smoothing the silhouettes cannot undo a merge,
+  /// averaging the vertices removes the spikes before they are drawn. 0: off (the default).
+  /// Opt-in (`--noise-residual 0.35`): it brings the noisy horse (sigma 0.5% of the diagonal, four
+  /// noise seeds) from 4.3-13.3% to 1.45-1.77% of the diagonal, but the noisy capsule of the tests
+  /// (256 px, grid 64) then forks at its caps (4 leaves for 2; 9 at 0.25 px): measured in
+  /// docs/skeleton.md, session 9. Not in the thesis.
+  double noise_residual = 0.0;
   /// Point clouds: holes of a silhouette narrower than hole_scale sample spacings (diameter
   /// 2 * hole_scale) are gaps between samples and are filled. Holes narrower than a voxel are
   /// filled on every silhouette. Not in the thesis (its closing alone; §5.1.5 notes that the
@@ -165,7 +178,9 @@ struct NaiveSkeletonStats {
   int loops_closed = 0;      ///< loop recovery
   int trimmed_tips = 0;      ///< terminal branches cut back (trim_tips)
   double roughness_ratio = 0.0; ///< meshes: largest fine / coarse silhouette roughness of a part (see noise_ratio)
-  int noisy_parts = 0;       ///< parts whose silhouettes were smoothed as noisy
+  int noisy_parts = 0;       ///< parts detected as noisy (see noise_ratio)
+  int denoising_steps = 0;   ///< most surface smoothing steps of a noisy part (see noise_residual)
+  double denoised_roughness_ratio = 0.0; ///< largest roughness ratio of a noisy part after its surface smoothing
 };
 
 struct NaiveSkeletonResult {
