@@ -9,7 +9,7 @@
 //                                              grid.mesh: the same hexes in grid units) and prints one JSON line (SJ, inverted hexes, Hausdorff,
 //                                              moves kept by the smoothing passes); POLYSKEL_DEBUG=1 logs each pass
 // KEY: hex_count, padding, slide_reach, sweeps, threshold, worst_reach, fidelity, rings, quality, no_sliding (=1),
-// search_rounds, surface_theta (the surface map improvement's area weight), exact_location (1: grid points located in
+// search_rounds, patch_rounds, patch_rings, patch_reach, surface_theta (the surface map improvement's area weight), exact_location (1: grid points located in
 // the PolyCube tets through the exact inverse of the quantisation; map mode takes KEY=VALUE after CACHE too).
 //   polycut_hex_stages check CACHE               whether the PolyCube surface of CACHE self-intersects
 #include <fmt/core.h>
@@ -100,6 +100,9 @@ void apply_option(polycut::PolycubeVolumeOptions& o, const std::string& key, dou
   else if (key == "surface_theta") o.surface_map.surface_energy.theta = value;
   else if (key == "exact_location") o.hex_meshing.locate_in_polycube = value != 0.0;
   else if (key == "search_rounds") o.hex_smoothing.search_rounds = static_cast<int>(value);
+  else if (key == "patch_rounds") o.hex_smoothing.patch_rounds = static_cast<int>(value);
+  else if (key == "patch_rings") o.hex_smoothing.patch_rings = static_cast<int>(value);
+  else if (key == "patch_reach") o.hex_smoothing.patch_reach = value;
   else throw InvalidInputError("unknown option " + key);
 }
 
@@ -147,11 +150,11 @@ int run(int argc, char** argv) {
     for (const auto& [stage, seconds] : r.times) smoothing += stage == "hex smoothing" ? seconds : 0.0;
     fmt::print("{{\"hexes\": {}, \"sj_min\": {:.4f}, \"sj_mean\": {:.4f}, \"sj_p01\": {:.4f}, \"inverted_hexes\": {}, "
                "\"hausdorff_pct\": {:.3f}, \"surface_to_hex_pct\": {:.3f}, \"hex_to_surface_pct\": {:.3f}, "
-               "\"quantised_inverted_tets\": {}, \"worst_hex_moves\": {}, \"fidelity_moves\": {}, \"smoothing_s\": {:.1f}}}\n",
+               "\"quantised_inverted_tets\": {}, \"worst_hex_moves\": {}, \"patches\": {}, \"fidelity_moves\": {}, \"smoothing_s\": {:.1f}}}\n",
                r.hex.hexes.H.rows(), r.hex_quality.min, r.hex_quality.mean, r.hex_quality.p01, r.hex_quality.n_inverted,
                100.0 * r.hausdorff_rel, 100.0 * r.hausdorff.surface_to_boundary / r.input_diagonal,
                100.0 * r.hausdorff.boundary_to_surface / r.input_diagonal, r.quantized.n_inverted_tets,
-               r.hex_smoothing.n_worst_hex_moves, r.hex_smoothing.n_fidelity_moves, smoothing);
+               r.hex_smoothing.n_worst_hex_moves, r.hex_smoothing.n_patch_moves, r.hex_smoothing.n_fidelity_moves, smoothing);
     return 0;
   }
   fmt::print(stderr, "usage: {0} map MESH LABELS CACHE | {0} hex CACHE OUTDIR [KEY=VALUE...] | {0} check CACHE\n", argv[0]);

@@ -12,6 +12,7 @@
 
 #include "polycut/detail/chart_projection.h"
 #include "polycut/detail/foldover_free_map.h"
+#include "polycut/detail/hex_soft_min.h"
 #include "polycut/detail/triangle_bvh.h"
 #include "polyskel/core/error.h"
 #include "polyskel/core/log.h"
@@ -26,6 +27,9 @@ void HexSmoothingOptions::validate() const {
   if (!(slide_reach >= 0.0)) throw InvalidInputError("HexSmoothingOptions.slide_reach must be >= 0");
   if (worst_hex_sweeps < 0) throw InvalidInputError("HexSmoothingOptions.worst_hex_sweeps must be >= 0");
   if (search_rounds < 1) throw InvalidInputError("HexSmoothingOptions.search_rounds must be >= 1");
+  if (patch_rounds < 0) throw InvalidInputError("HexSmoothingOptions.patch_rounds must be >= 0");
+  if (patch_rings < 0) throw InvalidInputError("HexSmoothingOptions.patch_rings must be >= 0");
+  if (!(patch_reach > 0.0)) throw InvalidInputError("HexSmoothingOptions.patch_reach must be > 0");
   if (!(worst_hex_reach >= 0.0)) throw InvalidInputError("HexSmoothingOptions.worst_hex_reach must be >= 0");
   if (!(fidelity_tolerance >= 0.0)) throw InvalidInputError("HexSmoothingOptions.fidelity_tolerance must be >= 0");
 }
@@ -439,6 +443,196 @@ int raise_worst_hexes(HexMesh& hexes, const std::vector<Eigen::Matrix3d>& frames
   return n_moves;
 }
 
+/// The poor hexes (below `threshold`) in groups joined by shared vertices, worst group first.
+std::vector<std::vector<int>> poor_hex_groups(const HexMesh& hexes, const Eigen::VectorXd& quality, double threshold) {
+  const auto [offsets, items] = vertex_hexes(hexes);
+  std::vector<int> group(static_cast<size_t>(hexes.H.rows()), -1);
+  std::vector<std::vector<int>> groups;
+  for (int seed = 0; seed < hexes.H.rows(); ++seed) {
+    if (quality(seed) >= threshold || group[static_cast<size_t>(seed)] >= 0) continue;
+    const int id = static_cast<int>(groups.size());
+    groups.emplace_back();
+    std::vector<int> stack{seed};
+    group[static_cast<size_t>(seed)] = id;
+    while (!stack.empty()) {
+      const int h = stack.back();
+      stack.pop_back();
+      groups.back().push_back(h);
+      for (int c = 0; c < 8; ++c) {
+        const auto v = static_cast<size_t>(hexes.H(h, c));
+        for (int k = offsets[v]; k < offsets[v + 1]; ++k) {
+          const int other = items[static_cast<size_t>(k)];
+          if (quality(other) < threshold && group[static_cast<size_t>(other)] < 0) {
+            group[static_cast<size_t>(other)] = id;
+            stack.push_back(other);
+          }
+        }
+      }
+    }
+    std::sort(groups.back().begin(), groups.back().end());
+  }
+  auto worst = [&](const std::vector<int>& g) {
+    double w = 1.0;
+    for (int h : g) w = std::min(w, quality(h));
+    return w;
+  };
+  std::stable_sort(groups.begin(), groups.end(), [&](const auto& a, const auto& b) { return worst(a) < worst(b); });
+  return groups;
+}
+
+/// The vertices of `seed_hexes` and of the hexes within `rings` rings of them, in index order.
+std::vector<int> vertices_around(const HexMesh& hexes, const std::vector<int>& offsets, const std::vector<int>& items,
+                                 const std::vector<int>& seed_hexes, int rings) {
+  std::vector<char> in(static_cast<size_t>(hexes.V.rows()), 0);
+  std::vector<int> vertices;
+  auto add_hex = [&](int h) {
+    for (int c = 0; c < 8; ++c) {
+      const int v = hexes.H(h, c);
+      if (!in[static_cast<size_t>(v)]) {
+        in[static_cast<size_t>(v)] = 1;
+        vertices.push_back(v);
+      }
+    }
+  };
+  for (int h : seed_hexes) add_hex(h);
+  for (int ring = 0; ring < rings; ++ring) {
+    const std::vector<int> current = vertices;
+    for (int v : current)
+      for (int k = offsets[static_cast<size_t>(v)]; k < offsets[static_cast<size_t>(v) + 1]; ++k) add_hex(items[static_cast<size_t>(k)]);
+  }
+  std::sort(vertices.begin(), vertices.end());
+  return vertices;
+}
+
+/// The patch vertices that move (reach > 0) with their allowed directions (frame rows with a
+/// nonzero mask) at the current positions; sliders are placed on the input inside the optimisation.
+std::vector<detail::PatchVertex> patch_vertices(const HexMesh& hexes, const std::vector<int>& vertices,
+                                                const std::vector<double>& reach, const std::vector<Eigen::Matrix3d>& frames,
+                                                const Eigen::Matrix<char, Eigen::Dynamic, 3>& local_mask,
+                                                const std::vector<Slider>& sliders, const std::vector<int>& slider_of,
+                                                const detail::ChartProjection* projection) {
+  const std::vector<double> mean_edge = hex_edge_lengths(hexes, true);
+  std::vector<detail::PatchVertex> patch;
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    if (!(reach[i] > 0.0)) continue;
+    const int v = vertices[i];
+    detail::PatchVertex pv;
+    pv.vertex = v;
+    pv.length = mean_edge[static_cast<size_t>(v)];
+    pv.reach = reach[i];
+    for (int j = 0; j < 3; ++j)
+      if (local_mask(v, j)) {
+        pv.directions.conservativeResize(pv.directions.rows() + 1, 3);
+        pv.directions.row(pv.directions.rows() - 1) = frames[static_cast<size_t>(v)].row(j);
+      }
+    const int s = slider_of[static_cast<size_t>(v)];
+    if (s >= 0) {
+      const Slider* slider = &sliders[static_cast<size_t>(s)];
+      pv.place = [slider, projection](const Vec3& p) { return slide_to(*projection, *slider, p); };
+    }
+    patch.push_back(std::move(pv));
+  }
+  return patch;
+}
+
+/// Joint moves of the vertices around each group of poor hexes (below `worst_hex_threshold`, the
+/// vertices within `patch_rings` rings): the soft minimum of their hexes' corner scaled Jacobians
+/// is maximised (hex_soft_min.h), each vertex along its allowed directions, sliders on the input
+/// (projected, within their reach), `patch_rounds` times from the positions reached (frames and
+/// lengths there). The one-vertex search above stalls where neighbouring vertices bound each
+/// other's corners; together they move on. A boundary vertex whose quads end further from the
+/// input than the search allows it (with the input given) gets a quarter of its reach and the
+/// patch starts again, up to `kPatchAttempts` times (then it stays); the patch is kept only if the
+/// smallest scaled Jacobian of its hexes rose.
+int raise_worst_patches(HexMesh& hexes, std::vector<Eigen::Matrix3d>& frames,
+                        const Eigen::Matrix<char, Eigen::Dynamic, 3>& local_mask, const std::vector<Slider>& sliders,
+                        const detail::ChartProjection* projection, const LocalFidelity* fidelity, double tolerance,
+                        const HexSmoothingOptions& options) {
+  constexpr int kPatchAttempts = 4;
+  if (options.patch_rounds == 0) return 0;
+  const VertexMoves moves(hexes, sliders);
+  const std::vector<int>& slider_of = moves.slider_of;
+  const std::vector<std::vector<int>> groups = poor_hex_groups(hexes, hex_scaled_jacobians(hexes), options.worst_hex_threshold);
+  int n_kept = 0;
+  for (const std::vector<int>& group : groups) {
+    std::vector<int> vertices;
+    for (int v : vertices_around(hexes, moves.offsets, moves.items, group, options.patch_rings))
+      if (local_mask.row(v).any()) vertices.push_back(v);
+    if (vertices.empty()) continue;
+    std::vector<int> measured;  // every hex with a moving vertex
+    for (int v : vertices)
+      for (int k = moves.offsets[static_cast<size_t>(v)]; k < moves.offsets[static_cast<size_t>(v) + 1]; ++k)
+        measured.push_back(moves.items[static_cast<size_t>(k)]);
+    std::sort(measured.begin(), measured.end());
+    measured.erase(std::unique(measured.begin(), measured.end()), measured.end());
+    const double before = detail::smallest_scaled_jacobian(hexes.V, hexes.H, measured);
+    std::vector<Eigen::RowVector3d> start;
+    std::vector<Eigen::Matrix3d> start_frames;
+    std::vector<double> allowed(vertices.size(), std::numeric_limits<double>::infinity());  // as in the search
+    for (size_t i = 0; i < vertices.size(); ++i) {
+      const int v = vertices[i], s = slider_of[static_cast<size_t>(v)];
+      start.push_back(hexes.V.row(v));
+      start_frames.push_back(frames[static_cast<size_t>(v)]);
+      if (fidelity == nullptr || !fidelity->on_boundary(v)) continue;
+      const bool strict = s >= 0 && sliders[static_cast<size_t>(s)].strict_fidelity;
+      allowed[i] = std::max(strict ? 0.0 : tolerance, fidelity->deviation(hexes.V, v));
+    }
+    // A boundary vertex whose quads end too far from the input goes back along its move (half, a
+    // quarter, an eighth of it kept, else all the way) and is held there while the others move
+    // on from where they are; what still violates the guard after the last attempt goes back.
+    std::vector<double> reach(vertices.size(), options.patch_reach);
+    auto violates = [&](size_t i) { return std::isfinite(allowed[i]) && fidelity->deviation(hexes.V, vertices[i]) > allowed[i]; };
+    for (int attempt = 0; attempt < kPatchAttempts; ++attempt) {
+      for (int round = 0; round < options.patch_rounds; ++round) {
+        const std::vector<detail::PatchVertex> patch =
+            patch_vertices(hexes, vertices, reach, frames, local_mask, sliders, slider_of, projection);
+        const double reached = detail::maximise_soft_min_scaled_jacobian(hexes.V, hexes.H, measured, patch);
+        logger().debug("patch of {} vertices, {} hexes, attempt {} round {}: {} -> {}", patch.size(), measured.size(), attempt,
+                       round, before, reached);
+        for (const detail::PatchVertex& pv : patch) {
+          const int s = slider_of[static_cast<size_t>(pv.vertex)];
+          if (s >= 0) update_frames(*projection, {sliders[static_cast<size_t>(s)]}, hexes.V, frames);
+        }
+      }
+      bool violated = false;
+      for (size_t i = 0; i < vertices.size(); ++i) {
+        if (!(reach[i] > 0.0) || !violates(i)) continue;
+        const int v = vertices[i], s = slider_of[static_cast<size_t>(v)];
+        const Vec3 moved = hexes.V.row(v).transpose(), origin = start[i].transpose();
+        hexes.V.row(v) = start[i];
+        for (double kept : {0.5, 0.25, 0.125}) {
+          const Vec3 p = origin + kept * (moved - origin);
+          hexes.V.row(v) = (s >= 0 ? slide_to(*projection, sliders[static_cast<size_t>(s)], p) : p).transpose();
+          if (!violates(i)) break;
+          hexes.V.row(v) = start[i];
+        }
+        reach[i] = 0.0;
+        violated = true;
+      }
+      if (!violated) break;
+    }
+    for (bool reverted = true; reverted;) {  // neighbours moved later may have pushed a held vertex's quads out
+      reverted = false;
+      for (size_t i = 0; i < vertices.size(); ++i)
+        if (hexes.V.row(vertices[i]) != start[i] && violates(i)) {
+          hexes.V.row(vertices[i]) = start[i];
+          reverted = true;
+        }
+    }
+    const double after = detail::smallest_scaled_jacobian(hexes.V, hexes.H, measured);
+    logger().debug("patch: {} -> {} within the fidelity guard", before, after);
+    if (after > before + 1e-12) {
+      ++n_kept;
+    } else {
+      for (size_t i = 0; i < vertices.size(); ++i) {
+        hexes.V.row(vertices[i]) = start[i];
+        frames[static_cast<size_t>(vertices[i])] = start_frames[i];
+      }
+    }
+  }
+  return n_kept;
+}
+
 /// Where an input point is farther than `tolerance` from the hex boundary (a tip or a crease
 /// inside a chart cut by a quad), the sliders of its nearest quad, nearest first, move towards it
 /// (all the way, half, a quarter; within their reach) when that brings the boundary around them
@@ -485,6 +679,7 @@ int reduce_boundary_deviation(HexMesh& hexes, const QuadMatrix& quads, const std
 
 HexSmoothingStats smooth(HexMesh& hexes, const QuadMatrix& boundary_quads, const HexBoundarySupport* support,
                          const HexSmoothingOptions& options) {
+  constexpr int kPatchPasses = 3;  // each pass only runs when the previous one raised the minimum
   options.validate();
   HexSmoothingStats stats;
   if (!options.enabled || hexes.H.rows() == 0) return stats;
@@ -594,6 +789,18 @@ HexSmoothingStats smooth(HexMesh& hexes, const QuadMatrix& boundary_quads, const
       logger().debug("hex smoothing round {}: {} moves bringing the hex boundary closer to the input", round, n);
       keep_the_better(hexes, best);
     }
+  }
+  // Last, where the one-vertex moves stalled: the vertices around each group of poor hexes move
+  // together, then the one-vertex search goes on from there, while a pass raises the minimum.
+  for (int pass = 0; search && pass < kPatchPasses; ++pass) {
+    if (projection) update_frames(*projection, sliders, hexes.V, frames);
+    const double before = best.min_scaled_jacobian;
+    const int kept = raise_worst_patches(hexes, frames, local_mask, sliders, projection.get(), fidelity.get(), tolerance, options);
+    stats.n_patch_moves += kept;
+    stats.n_worst_hex_moves += raise_worst_hexes(hexes, frames, local_mask, sliders, projection.get(), fidelity.get(), tolerance, options);
+    keep_the_better(hexes, best);
+    logger().debug("hex smoothing patch pass {}: {} patches raised jointly, minimum {} -> {}", pass, kept, before, best.min_scaled_jacobian);
+    if (!(best.min_scaled_jacobian > before)) break;
   }
   stats.n_inverted_corners_before = initial.n_inverted_corners;
   stats.n_inverted_corners_after = best.n_inverted_corners;

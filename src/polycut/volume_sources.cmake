@@ -14,6 +14,7 @@ set(POLYCUT_VOLUME_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/polycube_quantization.cpp
   ${CMAKE_CURRENT_LIST_DIR}/hex_meshing.cpp
   ${CMAKE_CURRENT_LIST_DIR}/hex_smoothing.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/detail/hex_soft_min.cpp
   ${CMAKE_CURRENT_LIST_DIR}/hex_quality.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/triangle_bvh.cpp
   ${CMAKE_CURRENT_LIST_DIR}/detail/chart_projection.cpp

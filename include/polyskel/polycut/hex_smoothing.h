@@ -64,6 +64,15 @@ struct HexSmoothingOptions {
   /// fidelity pass left hexes at its floor; rocker arm SJ min 0.388 -> 0.398, spot 0.321 -> 0.328,
   /// docs/polycut_volume.md session 8).
   int search_rounds = 2;
+  /// After each search: the vertices within `patch_rings` rings of each group of hexes below
+  /// `worst_hex_threshold` move together, maximising the soft minimum of their hexes' corner
+  /// scaled Jacobians (-(1/beta) log sum exp(-beta SJ), beta 20 to 200), each coordinate within
+  /// `patch_reach` of its mean hex edge per round, sliders projected back onto the input after
+  /// each of `patch_rounds` rounds (0: off). Kept when the group's minimum rises (the same
+  /// fidelity guard as the search).
+  int patch_rounds = 3;
+  int patch_rings = 1;
+  double patch_reach = 0.125;
   /// @throws InvalidInputError naming the field.
   void validate() const;
 };
@@ -85,6 +94,7 @@ struct HexSmoothingStats {
   int n_sliding_vertices = 0;  ///< boundary vertices that slide on the input
   int n_worst_hex_moves = 0;   ///< accepted moves of the worst-hex search
   int n_fidelity_moves = 0;    ///< accepted moves bringing the hex boundary closer to the input
+  int n_patch_moves = 0;       ///< groups of poor hexes whose vertices moved together (kept)
 };
 
 /// Moves the vertices of `hexes` that are on no quad of `boundary_quads`, near poor hexes; the
