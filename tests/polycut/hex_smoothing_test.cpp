@@ -85,6 +85,22 @@ TEST(HexSmoothing, disabled_leaves_the_mesh_alone) {
   EXPECT_TRUE(mesh.V == before.V);
 }
 
+TEST(HexSmoothing, joint_patch_moves_never_lower_the_minimum) {
+  // Neighbouring interior vertices sheared the same way: the patch pass may only add to what the
+  // one-vertex search reaches.
+  auto [mesh, quads] = hex_grid(5);
+  for (int i = 1; i <= 3; ++i) mesh.V.row((2 * 6 + 2) * 6 + i) += Eigen::RowVector3d(0.35, 0.3, 0.25);
+  HexMesh without = mesh;
+  HexSmoothingOptions off;
+  off.patch_rounds = 0;
+  smooth_hex_mesh(without, quads, off);
+  const HexSmoothingStats stats = smooth_hex_mesh(mesh, quads, HexSmoothingOptions{});
+  const ScaledJacobianStats with_patches = scaled_jacobian_stats(hex_scaled_jacobians(mesh));
+  EXPECT_EQ(with_patches.n_inverted, 0);
+  EXPECT_GE(with_patches.min, scaled_jacobian_stats(hex_scaled_jacobians(without)).min);
+  EXPECT_GE(stats.n_patch_moves, 0);
+}
+
 }  // namespace
 }  // namespace polyskel::polycut
 
