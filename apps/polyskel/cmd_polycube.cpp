@@ -35,6 +35,7 @@ struct PolycubeArguments {
   bool png = false;  // --png / --glb: pictures next to the outputs (issue 7)
   bool glb = false;
   int compactness_retries = -1;  // -1: every factor of the options' list
+  int coarser_retries = -1;      // -1: every factor of the options' list
   polycut::PolycubeLabelingOptions options;
   polycut::PolycubeVolumeOptions volume;
 };
@@ -77,7 +78,8 @@ nlohmann::json parameters_json(const PolycubeArguments& a) {
           {"remove_zero_length_edges", o.remove_zero_length_edges},
           {"remove_unrealisable_faces", o.remove_unrealisable_faces},
           {"refine_when_needed", o.refine_when_needed},
-          {"compactness_retry_factors", o.compactness_retry_factors}};
+          {"compactness_retry_factors", o.compactness_retry_factors},
+          {"coarser_retry_factors", o.coarser_retry_factors}};
 }
 
 nlohmann::json boundary_refinement_json(const polycut::BoundaryRefinementResult& r, bool enabled) {
@@ -100,6 +102,8 @@ int run_polycube(PolycubeArguments& a) {
   auto& retries = a.options.compactness_retry_factors;
   if (a.compactness_retries >= 0 && a.compactness_retries < static_cast<int>(retries.size()))
     retries.resize(a.compactness_retries);
+  auto& coarser = a.options.coarser_retry_factors;
+  if (a.coarser_retries >= 0 && a.coarser_retries < static_cast<int>(coarser.size())) coarser.resize(a.coarser_retries);
   const TriMesh mesh = read_input_mesh(a.input);
   Timer total;
   polycut::PolycubeLabelingResult result;
@@ -288,6 +292,10 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
                       "when no PolyCube realises the labelling, label again at up to this many other compactness "
                       "values (c x 5/6, 7/6, 2/3, 4/3) and keep the first realisable one; 0: never")
       ->check(CLI::Range(0, 4));
+  command->add_option("--coarser-retries", a->coarser_retries,
+                      "when no valid monotone labelling is found, label again at up to this many coarser compactness "
+                      "values (c x 2, 4) and keep the first that converges; 0: never")
+      ->check(CLI::Range(0, 2));
   command->add_option("--strategy", a->strategy, "hill-climbing communication: fast, restart, auto")
       ->check(CLI::IsMember({"fast", "restart", "auto"}))->capture_default_str();
   command->add_option("--labeling", a->labeling_file, "start from this labelling (one label per triangle)");

@@ -221,6 +221,48 @@ void retry_other_compactness(const PolycubeLabelingOptions& options, const Progr
   times.emplace_back("compactness_retries", timer.seconds());
 }
 
+/// Why the labelling at the requested compactness did not converge, for the status line.
+std::string failure_reason(const PolycubeLabelingResult& r) {
+  return !r.final.valid ? "labelling invalid (" + r.hill_climbing.stop_reason + ")"
+                        : defects_left(r.final) + " left (" + r.hill_climbing.stop_reason + ")";
+}
+
+/// Beyond the thesis (PolycubeLabelingOptions::coarser_retry_factors): when `result` did not
+/// converge, labels its surface again from the graph cut at coarser compactness values, the
+/// whole search each time (and the nearby retries when a coarser labelling converges but no
+/// PolyCube realises it), and keeps the first converged labelling; `result` is unchanged when
+/// none converges.
+void retry_coarser(const PolycubeLabelingOptions& options, const ProgressCallback& progress,
+                   PolycubeLabelingResult& result, StageTimes& times) {
+  Timer timer;
+  for (const double factor : options.coarser_retry_factors) {
+    PolycubeLabelingOptions coarser = options;
+    coarser.graph_cut.compactness = options.graph_cut.compactness * factor;
+    logger().info("no valid monotone labelling at compactness {:.3g}: labelling again at {:.3g}",
+                  options.graph_cut.compactness, coarser.graph_cut.compactness);
+    PolycubeLabelingResult attempt;
+    label_surface(result.surface, nullptr, coarser, progress, attempt);
+    attempt.compactness_used = coarser.graph_cut.compactness;
+    attempt.compactness_tried = {coarser.graph_cut.compactness};
+    StageTimes nearby;
+    if (attempt.converged && !realisable(attempt) && !coarser.compactness_retry_factors.empty()) {
+      attempt.surface = result.surface;
+      retry_other_compactness(coarser, progress, attempt, nearby);
+    }
+    result.compactness_tried.insert(result.compactness_tried.end(), attempt.compactness_tried.begin(),
+                                    attempt.compactness_tried.end());
+    if (!attempt.converged) continue;
+    attempt.surface = std::move(result.surface);
+    attempt.n_refinements = result.n_refinements;
+    attempt.flipped_orientation = result.flipped_orientation;
+    attempt.compactness_tried = std::move(result.compactness_tried);
+    attempt.stage_seconds.clear();
+    result = std::move(attempt);
+    break;
+  }
+  times.emplace_back("coarser_retries", timer.seconds());
+}
+
 PolycubeLabelingResult run_pipeline(const TriMesh& input, const Labeling* start,
                                     const PolycubeLabelingOptions& options, const ProgressCallback& progress) {
   options.graph_cut.validate();
@@ -254,15 +296,25 @@ PolycubeLabelingResult run_pipeline(const TriMesh& input, const Labeling* start,
     result.stage_seconds.clear();
     times.emplace_back("refinement", timer.seconds());
   }
+  std::string failure_at_requested;
+  if (!result.converged && !options.coarser_retry_factors.empty()) {
+    failure_at_requested = failure_reason(result);
+    retry_coarser(options, progress, result, times);
+  }
   result.stage_seconds = times;
   if (result.flipped_orientation) result.surface.F.col(1).swap(result.surface.F.col(2));
+  const std::string why_not_requested =
+      !failure_at_requested.empty()
+          ? fmt::format("no valid monotone {}labelling at {:.3g}: {}", start != nullptr ? "refinement of the given " : "",
+                        options.graph_cut.compactness, failure_at_requested)
+          : fmt::format("no PolyCube realises the {}labelling at {:.3g}", start != nullptr ? "given " : "",
+                        options.graph_cut.compactness);
   const std::string at_other_compactness =
       result.compactness_used != options.graph_cut.compactness
-          ? fmt::format(" {}at compactness {:.3g} (no PolyCube realises the {}labelling at {:.3g})",
-                        start != nullptr ? "from the graph cut " : "", result.compactness_used,
-                        start != nullptr ? "given " : "", options.graph_cut.compactness)
+          ? fmt::format(" {}at compactness {:.3g} ({})", start != nullptr ? "from the graph cut " : "",
+                        result.compactness_used, why_not_requested)
           : "";
-  result.status = result.converged ? (result.final.realisable == "no" ? "valid and monotone, but no PolyCube realises it"
+  result.status = result.converged ? (result.final.realisable == "no" ? "valid and monotone, but no PolyCube realises it" + at_other_compactness
                                                                      : "valid and monotone" + at_other_compactness)
                   : !result.final.valid ? "not converged: labelling invalid (" + result.hill_climbing.stop_reason + ")"
                   : "not converged: " + defects_left(result.final) + " left (" + result.hill_climbing.stop_reason + ")";

@@ -115,6 +115,36 @@ TEST(PolycutLabeling, an_unrealisable_labelling_is_labelled_again_at_another_com
   EXPECT_EQ(plain.compactness_tried.size(), 1u);
 }
 
+TEST(PolycutLabeling, an_unconverged_labelling_is_labelled_again_at_a_coarser_compactness) {
+  // A search that cannot run (no iterations, no straightening, no clean-up) leaves the hook's
+  // turning points at c; the first coarser retry labels from the graph cut at 2c, which finds the
+  // cube's six sides.
+  const int n = 8;
+  const auto cube = test::cube_with_cells(n);
+  const Labeling start = test::hooked_cube_labeling(cube, n);
+  PolycubeLabelingOptions no_search;
+  no_search.hill_climbing.max_iterations = 0;
+  no_search.hill_climbing.straighten_boundaries = false;
+  no_search.refine_when_needed = false;
+  no_search.small_charts.max_faces = 0;
+  no_search.polish_radius_in_edges = 0.0;
+  const double c = no_search.graph_cut.compactness;
+
+  PolycubeLabelingOptions never = no_search;
+  never.coarser_retry_factors.clear();
+  const auto stuck = refine_polycube_labeling(cube.mesh, start, never);
+  EXPECT_FALSE(stuck.converged);
+  EXPECT_EQ(stuck.compactness_used, c);
+  EXPECT_EQ(stuck.compactness_tried, (std::vector<double>{c}));
+
+  const auto r = refine_polycube_labeling(cube.mesh, start, no_search);
+  expect_valid_and_monotone(r);
+  EXPECT_EQ(r.final.n_charts, 6);
+  EXPECT_DOUBLE_EQ(r.compactness_used, c * no_search.coarser_retry_factors.front());
+  EXPECT_EQ(r.compactness_tried, (std::vector<double>{c, r.compactness_used}));
+  EXPECT_NE(r.status.find("no valid monotone refinement of the given labelling at 3"), std::string::npos) << r.status;
+}
+
 TEST(PolycutLabeling, too_coarse_mesh_is_refined) {
   // An L-block tessellated with one quad per voxel side: its corners have no triangles to spare.
   const TriMesh coarse = test::voxel_surface({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, 1);

@@ -48,6 +48,15 @@ struct PolycubeLabelingOptions {
   /// realisable with 14 charts at 43.6 degrees mean fidelity, c = 3.5 with 8 at 48.3). Empty:
   /// never retry. The retries skip the third search (minutes when it fails, a retry seconds).
   std::vector<double> compactness_retry_factors = {5.0 / 6.0, 7.0 / 6.0, 2.0 / 3.0, 4.0 / 3.0};
+  /// Beyond the thesis: when no valid, monotone labelling is found at the requested c (the
+  /// search stops at its caps with turning points or invalid charts left) and the mesh is not
+  /// one to refine, label again at c times each of these factors in turn, the whole pipeline
+  /// each time, and keep the first valid, monotone result. A larger c weighs the boundaries
+  /// more (Eq. 2.1): features smaller than the shape's parts (a cheek bulging out of a face)
+  /// stop making charts of their own, and with them go the boundaries that cannot be monotone
+  /// (§2.6: "the higher the value of c, the less boundaries"). One octave at a time; the
+  /// labelling at c stays when none converges. Empty: never.
+  std::vector<double> coarser_retry_factors = {2.0, 4.0};
   bool refine_when_needed = true;   ///< 1-to-4 refinement when no valid labelling is found
   int max_refinements = 3;
   /// Only meshes this coarse are refined: a fine mesh that fails needs a better search, not
