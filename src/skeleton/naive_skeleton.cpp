@@ -260,6 +260,9 @@ class PartSkeletonizer {
     params.hull_radii = o_.hull_radii;
     params.trim_tips = o_.trim_tips;
     params.prune_slack = prune_slack;
+    const ViewHoles holes = points_ && o_.cloud_loop_holes ? view_holes(pairs, grid) : ViewHoles{};
+    if (points_ && o_.cloud_loop_holes)
+      params.loop_holes = [&](const std::vector<Vec3>& loop) { return holes_enclosed(holes, loop); };
     SkeletonGraph g = detail::voxel_skeleton(grid, params, counts, topo_times);
     for (const auto& [name, s] : topo_times) add_time(name, s);
     stats_.tree_nodes += counts.tree_nodes;
@@ -309,6 +312,93 @@ class PartSkeletonizer {
     }
     fill_sampling_holes(mask, camera);
     return mask;
+  }
+
+  // The holes of every view's silhouette deeper than the hull's tolerance (a shallower hole is
+  // covered by the dilated silhouette the hull is carved with, so no hull tunnel passes through
+  // it): one point per hole, the pixel farthest from the foreground.
+  struct ViewHoles {
+    std::vector<const OrthoCamera*> camera;
+    std::vector<std::vector<Eigen::Vector2d>> centre;  // per camera
+    std::size_t total = 0;
+  };
+
+  ViewHoles view_holes(const std::vector<StereoPair>& pairs, const detail::VoxelGrid& g) const {
+    ViewHoles out;
+    const double tolerance = std::ceil(0.5 * std::sqrt(3.0) * g.h / scales_.pixel_size);
+    for (const auto& p : pairs)
+      for (int c = 0; c < 2; ++c) out.camera.push_back(&p.camera[c]);
+    out.centre.resize(out.camera.size());
+    tbb::parallel_for(std::size_t{0}, out.camera.size(), [&](std::size_t k) {
+      out.centre[k] = hole_centres(pairs[k / 2].silhouette[k % 2], tolerance);
+    });
+    for (const auto& c : out.centre) out.total += c.size();
+    return out;
+  }
+
+  static std::vector<Eigen::Vector2d> hole_centres(const MaskImage& silhouette, double min_depth) {
+    std::vector<Eigen::Vector2d> centres;
+    const Window w = foreground_window(silhouette);
+    if (w.width == 0) return centres;
+    MaskImage background = crop(silhouette, w);
+    for (auto& v : background.pixels) v = v ? 0 : 1;
+    const DistanceField field = distance_transform(background);  // outside the window: foreground
+    std::vector<int> label(background.pixels.size(), -1);
+    std::vector<int> stack;
+    int next = 0;
+    for (int y0 = 0; y0 < background.height; ++y0)
+      for (int x0 = 0; x0 < background.width; ++x0) {
+        const std::size_t s0 = background.index(x0, y0);
+        if (!background.pixels[s0] || label[s0] >= 0) continue;
+        bool border = false;
+        float depth = 0.0f;
+        int best = static_cast<int>(s0);
+        label[s0] = next;
+        stack.assign(1, static_cast<int>(s0));
+        while (!stack.empty()) {
+          const int i = stack.back();
+          stack.pop_back();
+          const int x = i % background.width, y = i / background.width;
+          if (x == 0 || y == 0 || x == background.width - 1 || y == background.height - 1) border = true;
+          if (field.distance.pixels[static_cast<std::size_t>(i)] > depth) {
+            depth = field.distance.pixels[static_cast<std::size_t>(i)];
+            best = i;
+          }
+          const int nb[4][2] = {{x - 1, y}, {x + 1, y}, {x, y - 1}, {x, y + 1}};
+          for (const auto& [a, b] : nb) {
+            if (!background.contains(a, b)) continue;
+            const std::size_t j = background.index(a, b);
+            if (!background.pixels[j] || label[j] >= 0) continue;
+            label[j] = next;
+            stack.push_back(static_cast<int>(j));
+          }
+        }
+        ++next;
+        if (!border && depth > min_depth)
+          centres.emplace_back(best % background.width + w.x + 0.5, best / background.width + w.y + 0.5);
+      }
+    return centres;
+  }
+
+  // One bit per hole of ViewHoles: whether the closed polyline's projection encloses it (even-odd).
+  static std::vector<std::uint64_t> holes_enclosed(const ViewHoles& holes, const std::vector<Vec3>& loop) {
+    std::vector<std::uint64_t> bits((holes.total + 63) / 64, 0);
+    std::size_t bit = 0;
+    std::vector<Eigen::Vector2d> polygon(loop.size());
+    for (std::size_t k = 0; k < holes.camera.size(); ++k) {
+      for (std::size_t i = 0; i < loop.size(); ++i) polygon[i] = holes.camera[k]->project(loop[i]);
+      for (const Eigen::Vector2d& c : holes.centre[k]) {
+        bool inside = false;
+        for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+          const Eigen::Vector2d &a = polygon[i], &b = polygon[j];
+          if ((a.y() > c.y()) != (b.y() > c.y()) && c.x() < (b.x() - a.x()) * (c.y() - a.y()) / (b.y() - a.y()) + a.x())
+            inside = !inside;
+        }
+        if (inside) bits[bit / 64] |= std::uint64_t{1} << (bit % 64);
+        ++bit;
+      }
+    }
+    return bits;
   }
 
   // A hole narrower than a voxel cannot be a tunnel of the grid (the hull test tolerates half a

@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <deque>
+#include <functional>
+#include <limits>
 #include <queue>
 #include <tuple>
 
@@ -526,11 +528,122 @@ double path_length(const WorkGraph& w, int u, int v) {
   return std::numeric_limits<double>::infinity();
 }
 
-int recover_loops(WorkGraph& w, const VoxelGrid& g, const Forest& forest, double scale, int max_loops) {
+// Shortest path from u to v (Euclidean edge lengths) as node positions, empty when disconnected.
+std::vector<Vec3> shortest_path(const WorkGraph& w, int u, int v) {
+  std::vector<double> dist(static_cast<std::size_t>(w.size()), std::numeric_limits<double>::infinity());
+  std::vector<int> from(static_cast<std::size_t>(w.size()), -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  dist[static_cast<std::size_t>(u)] = 0.0;
+  heap.emplace(0.0, u);
+  while (!heap.empty()) {
+    const auto [d, q] = heap.top();
+    heap.pop();
+    if (q == v) break;
+    if (d > dist[static_cast<std::size_t>(q)]) continue;
+    for (const int n : w.adj[static_cast<std::size_t>(q)]) {
+      const double nd = d + (w.pos[static_cast<std::size_t>(q)] - w.pos[static_cast<std::size_t>(n)]).norm();
+      if (nd < dist[static_cast<std::size_t>(n)]) {
+        dist[static_cast<std::size_t>(n)] = nd;
+        from[static_cast<std::size_t>(n)] = q;
+        heap.emplace(nd, n);
+      }
+    }
+  }
+  std::vector<Vec3> path;
+  if (!std::isfinite(dist[static_cast<std::size_t>(v)])) return path;
+  for (int q = v; q >= 0; q = from[static_cast<std::size_t>(q)]) path.push_back(w.pos[static_cast<std::size_t>(q)]);
+  return path;
+}
+
+// Z2 span of bit vectors (Gaussian elimination, pivots in insertion order).
+class BitBasis {
+ public:
+  // Adds `bits` when it is not in the span of the vectors added so far; returns whether it was.
+  bool add_if_independent(std::vector<std::uint64_t> bits) {
+    for (const auto& [pivot, row] : rows_)
+      if (bit(bits, pivot))
+        for (std::size_t k = 0; k < bits.size() && k < row.size(); ++k) bits[k] ^= row[k];
+    for (std::size_t k = 0; k < bits.size(); ++k)
+      if (bits[k] != 0) {
+        const std::size_t pivot = 64 * k + static_cast<std::size_t>(__builtin_ctzll(bits[k]));
+        rows_.emplace_back(pivot, std::move(bits));
+        return true;
+      }
+    return false;
+  }
+
+ private:
+  static bool bit(const std::vector<std::uint64_t>& bits, std::size_t i) {
+    return i / 64 < bits.size() && ((bits[i / 64] >> (i % 64)) & 1u) != 0;
+  }
+  std::vector<std::pair<std::size_t, std::vector<std::uint64_t>>> rows_;
+};
+
+// The tree nodes from v up to (not including) its first alive ancestor, which is stored in `top`
+// (-1 when there is none). When the tree's root itself was pruned, `top` is the skeleton node
+// that absorbed it.
+std::vector<int> dead_chain(WorkGraph& w, const Forest& forest, int v, int& top) {
+  std::vector<int> chain;
+  while (v >= 0 && !w.alive[static_cast<std::size_t>(v)]) {
+    chain.push_back(v);
+    v = forest.parent[static_cast<std::size_t>(v)];
+  }
+  top = v >= 0 || chain.empty() ? v : w.find(chain.back());
+  return chain;
+}
+
+// Loop recovery where the loop must go around a hole some view sees (TopologyParams::loop_holes):
+// the loop of the cut (a, b) is the tree path from a up to its first node still in the skeleton,
+// the skeleton's shortest path from there to the same node above b, and the tree path down to b.
+// When its holes are independent of the loops kept so far, the pruned tree nodes on it come
+// back (the core extraction cut the far side of a tunnel as a terminal branch once the tree had
+// cut the tunnel) and a and b are joined: the skeleton gains exactly this one cycle.
+bool close_seen_loop(WorkGraph& w, const Forest& forest, int a, int b,
+                     const std::function<std::vector<std::uint64_t>(const std::vector<Vec3>&)>& loop_holes,
+                     BitBasis& seen) {
+  int top_a = -1, top_b = -1;
+  const std::vector<int> chain_a = dead_chain(w, forest, a, top_a);
+  std::vector<int> chain_b = dead_chain(w, forest, b, top_b);
+  if (top_a < 0 || top_b < 0) return false;
+  // Both ends in one pruned subtree: the loop turns at their lowest common tree node, which
+  // comes back with chain_a.
+  std::size_t turn = chain_a.size();
+  for (std::size_t j = 0; j < chain_b.size() && turn == chain_a.size(); ++j) {
+    const auto it = std::find(chain_a.begin(), chain_a.end(), chain_b[j]);
+    if (it == chain_a.end()) continue;
+    turn = static_cast<std::size_t>(it - chain_a.begin());
+    chain_b.resize(j);
+  }
+  std::vector<Vec3> loop;
+  for (std::size_t i = 0; i < chain_a.size() && i <= turn; ++i) loop.push_back(w.pos[static_cast<std::size_t>(chain_a[i])]);
+  if (turn == chain_a.size()) {
+    const std::vector<Vec3> middle = shortest_path(w, top_a, top_b);  // from top_b back to top_a
+    if (middle.empty()) return false;
+    loop.insert(loop.end(), middle.rbegin(), middle.rend());
+  }
+  for (auto it = chain_b.rbegin(); it != chain_b.rend(); ++it) loop.push_back(w.pos[static_cast<std::size_t>(*it)]);
+  if (!seen.add_if_independent(loop_holes(loop))) return false;
+  const auto revive = [&](const std::vector<int>& chain, int top) {
+    for (std::size_t i = 0; i < chain.size(); ++i) {
+      w.alive[static_cast<std::size_t>(chain[i])] = 1;
+      w.forward[static_cast<std::size_t>(chain[i])] = -1;
+    }
+    for (std::size_t i = 0; i < chain.size(); ++i) w.add_edge(chain[i], i + 1 < chain.size() ? chain[i + 1] : top);
+  };
+  revive(chain_a, top_a);
+  revive(chain_b, turn < chain_a.size() ? chain_a[turn] : top_b);
+  w.add_edge(a, b);
+  return true;
+}
+
+int recover_loops(WorkGraph& w, const VoxelGrid& g, const Forest& forest, double scale, int max_loops,
+                  const std::function<std::vector<std::uint64_t>(const std::vector<Vec3>&)>& loop_holes) {
   if (max_loops <= 0) return 0;
   struct Candidate {
     int u, v;
     std::uint64_t weight;
+    int a = -1, b = -1;  // the cut itself (tree nodes), the strongest of those mapped to (u, v)
     double length = 0.0;
   };
   std::vector<Candidate> candidates;
@@ -545,9 +658,11 @@ int recover_loops(WorkGraph& w, const VoxelGrid& g, const Forest& forest, double
       if (b <= a || forest.parent[static_cast<std::size_t>(a)] == b || forest.parent[static_cast<std::size_t>(b)] == a)
         return;  // each pair once; tree edges are not cuts
       int u = w.find(a), v = w.find(b);
-      if (u < 0 || v < 0 || u == v) return;
+      // With the hole test a cut inside pruned parts may still bring back a loop (close_seen_loop).
+      const bool revivable = loop_holes && !(w.alive[static_cast<std::size_t>(a)] && w.alive[static_cast<std::size_t>(b)]);
+      if (u < 0 || v < 0 || (u == v && !revivable)) return;
       if (u > v) std::swap(u, v);
-      candidates.push_back({u, v, std::min(weight(forest.voxel[static_cast<std::size_t>(a)]), weight(j))});
+      candidates.push_back({u, v, std::min(weight(forest.voxel[static_cast<std::size_t>(a)]), weight(j)), a, b});
     });
   }
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
@@ -559,20 +674,32 @@ int recover_loops(WorkGraph& w, const VoxelGrid& g, const Forest& forest, double
   // Keep the cuts that pass the zone-of-influence test of §5.1.4; the longest cycles are the
   // most significant tunnels. At most as many loops as the visual hull has tunnels.
   std::vector<Candidate> valid;
+  const auto direct = [&](const Candidate& c) {  // (u, v) may be joined by an edge (§5.1.4)
+    return c.u != c.v && !w.adjacent(c.u, c.v) && !joined_locally(w, c.u, c.v, scale) &&
+           segment_in_hull(g, w.pos[static_cast<std::size_t>(c.u)], w.pos[static_cast<std::size_t>(c.v)]);
+  };
   for (auto& c : candidates) {
-    if (w.adjacent(c.u, c.v) || joined_locally(w, c.u, c.v, scale)) continue;
-    if (!segment_in_hull(g, w.pos[static_cast<std::size_t>(c.u)], w.pos[static_cast<std::size_t>(c.v)])) continue;
-    c.length = path_length(w, c.u, c.v);
+    if (!direct(c) && !loop_holes) continue;
+    c.length = c.u == c.v ? 0.0 : path_length(w, c.u, c.v);
     valid.push_back(c);
   }
   std::stable_sort(valid.begin(), valid.end(), [](const Candidate& x, const Candidate& y) {
     return std::tie(y.length, y.weight) < std::tie(x.length, x.weight);
   });
   int closed = 0;
+  BitBasis seen_holes;
   for (const auto& c : valid) {
     if (closed >= max_loops) break;
-    if (w.adjacent(c.u, c.v) || joined_locally(w, c.u, c.v, scale)) continue;
-    w.add_edge(c.u, c.v);
+    if (loop_holes) {
+      // The loop through the skeleton as it is first; else the one through the pruned tree.
+      if (direct(c) && seen_holes.add_if_independent(loop_holes(shortest_path(w, c.u, c.v))))
+        w.add_edge(c.u, c.v);
+      else if (!close_seen_loop(w, forest, c.a, c.b, loop_holes, seen_holes))
+        continue;
+    } else {
+      if (!direct(c)) continue;
+      w.add_edge(c.u, c.v);
+    }
     ++closed;
   }
   return closed;
@@ -913,7 +1040,8 @@ SkeletonGraph voxel_skeleton(const VoxelGrid& grid, const TopologyParams& params
   counts.pruned_branches += perceptual_core(w, zone_scale, params.prune_slack);
   counts.collapsed_branches += collapse_branches(w, zone_scale);
   if (params.loops) counts.loops_closed += recover_loops(w, grid, forest, zone_scale,
-                                                         params.max_loops >= 0 ? params.max_loops : hull_first_betti(grid, params.betti_closing));
+                                                         params.max_loops >= 0 ? params.max_loops : hull_first_betti(grid, params.betti_closing),
+                                                         params.loop_holes);
   if (params.trim_tips) counts.trimmed_tips += trim_tips(w);
   times.emplace_back("topology", timer.seconds());
   SkeletonGraph out = extract(w);

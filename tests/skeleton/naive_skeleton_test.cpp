@@ -334,6 +334,88 @@ TEST(NaiveSkeleton, sparse_point_cloud_of_a_torus_keeps_its_loop_inside_the_tube
   }
 }
 
+// The fundamental cycles of a graph (BFS tree, one cycle per non-tree edge), as node lists.
+std::vector<std::vector<int>> fundamental_cycles(const SkeletonGraph& g) {
+  std::vector<std::vector<int>> adj(static_cast<std::size_t>(g.n_nodes()));
+  for (const auto& [a, b] : g.edges) {
+    adj[static_cast<std::size_t>(a)].push_back(b);
+    adj[static_cast<std::size_t>(b)].push_back(a);
+  }
+  std::vector<int> parent(adj.size(), -1), depth(adj.size(), -1);
+  for (std::size_t s = 0; s < adj.size(); ++s) {
+    if (depth[s] >= 0) continue;
+    depth[s] = 0;
+    std::vector<int> queue{static_cast<int>(s)};
+    for (std::size_t k = 0; k < queue.size(); ++k)
+      for (const int n : adj[static_cast<std::size_t>(queue[k])])
+        if (depth[static_cast<std::size_t>(n)] < 0) {
+          depth[static_cast<std::size_t>(n)] = depth[static_cast<std::size_t>(queue[k])] + 1;
+          parent[static_cast<std::size_t>(n)] = queue[k];
+          queue.push_back(n);
+        }
+  }
+  std::vector<std::vector<int>> cycles;
+  for (const auto& [a, b] : g.edges) {
+    if (parent[static_cast<std::size_t>(a)] == b || parent[static_cast<std::size_t>(b)] == a) continue;
+    std::vector<int> up{a}, down{b};
+    while (up.back() != down.back()) {
+      auto& deeper = depth[static_cast<std::size_t>(up.back())] >= depth[static_cast<std::size_t>(down.back())] ? up : down;
+      deeper.push_back(parent[static_cast<std::size_t>(deeper.back())]);
+    }
+    up.insert(up.end(), down.rbegin() + 1, down.rend());
+    cycles.push_back(up);
+  }
+  return cycles;
+}
+
+// Whether the xy-projection of the closed polyline through `cycle` encloses c (even-odd rule).
+bool encloses(const SkeletonGraph& g, const std::vector<int>& cycle, const Eigen::Vector2d& c) {
+  bool inside = false;
+  for (std::size_t i = 0, j = cycle.size() - 1; i < cycle.size(); j = i++) {
+    const Vec3 a = g.node(cycle[i]), b = g.node(cycle[j]);
+    if ((a.y() > c.y()) != (b.y() > c.y()) && c.x() < (b.x() - a.x()) * (c.y() - a.y()) / (b.y() - a.y()) + a.x())
+      inside = !inside;
+  }
+  return inside;
+}
+
+TEST(NaiveSkeleton, loops_of_a_genus_two_cloud_go_around_its_two_holes) {
+  // Two tori fused side by side (the samples of each inside the other removed): genus 2, the
+  // holes at x = -+1.1. Random samples leave the visual hull small tunnels no view sees through
+  // and several cuts around one hole; every loop must go around a hole and the two loops
+  // around different ones.
+  constexpr double R = 1.0, r = 0.35, shift = 1.1;
+  const Eigen::MatrixX3d a = torus_samples(R, r, 4000, 3), b = torus_samples(R, r, 4000, 5);
+  const auto inside_torus = [&](const Eigen::RowVector3d& p, double cx) {
+    return std::hypot(std::hypot(p.x() - cx, p.y()) - R, p.z()) < r;
+  };
+  std::vector<Eigen::RowVector3d> kept;
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    const Eigen::RowVector3d p = a.row(i) - Eigen::RowVector3d(shift, 0, 0);
+    if (!inside_torus(p, shift)) kept.push_back(p);
+  }
+  for (Eigen::Index i = 0; i < b.rows(); ++i) {
+    const Eigen::RowVector3d p = b.row(i) + Eigen::RowVector3d(shift, 0, 0);
+    if (!inside_torus(p, -shift)) kept.push_back(p);
+  }
+  TriMesh cloud;
+  cloud.V.resize(static_cast<Eigen::Index>(kept.size()), 3);
+  for (std::size_t i = 0; i < kept.size(); ++i) cloud.V.row(static_cast<Eigen::Index>(i)) = kept[i];
+  const auto result = compute_naive_skeleton(cloud, test_options());
+  const auto s = compute_stats(result.graph);
+  EXPECT_EQ(s.components, 1);
+  ASSERT_EQ(s.loops, 2);
+  const auto cycles = fundamental_cycles(result.graph);
+  ASSERT_EQ(cycles.size(), 2u);
+  int mask[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    mask[k] = (encloses(result.graph, cycles[static_cast<std::size_t>(k)], Eigen::Vector2d(-shift, 0)) ? 1 : 0) |
+              (encloses(result.graph, cycles[static_cast<std::size_t>(k)], Eigen::Vector2d(shift, 0)) ? 2 : 0);
+    EXPECT_NE(mask[k], 0) << "loop " << k << " goes around no hole";
+  }
+  EXPECT_NE(mask[0], mask[1]) << "both loops go around the same holes";
+}
+
 TEST(NaiveSkeleton, same_result_with_one_and_two_threads) {
   const TriMesh torus = test::torus(1.0, 0.3, 64, 24);
   NaiveSkeletonOptions o = test_options();

@@ -160,6 +160,12 @@ struct NaiveSkeletonOptions {
   /// inside fractions on closed uniform clouds, but the closing fills tunnels narrower than
   /// its reach, e.g. kitten_cgal loses its loop; docs/skeleton.md, session 8).
   bool cloud_solid = false;
+  /// Point clouds: loop recovery (§5.1.4) keeps a closure only when its loop goes around a hole
+  /// of some view's silhouette that the loops already kept do not go around (independent over
+  /// Z2): a tunnel of the shape is seen through in some view; loops of the visual hull that no
+  /// view sees through (the intersection of the views' extrusions leaves such small tunnels) and
+  /// second loops around the same hole are not closed.
+  bool cloud_loop_holes = true;
   SmoothingOptions smoothing;    ///< final Laplacian smoothing (§5.1.4)
   bool split_parts = true;       ///< skeletonize each connected part on its own (see above)
   void validate() const;         ///< @throws InvalidInputError naming the field

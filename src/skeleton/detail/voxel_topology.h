@@ -4,6 +4,7 @@
 // turn it into a skeleton (thesis §5.1.3 ORG spanning tree, §5.1.4 topology recovery).
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -74,6 +75,12 @@ struct TopologyParams {
   /// Perceptual core extraction: a terminal branch whose end point stands out of its joint's
   /// zone by less than this (model units) is pruned too (noisy input: the noise's reach).
   double prune_slack = 0.0;
+  /// Loop recovery: when set, a closure is kept only if the loop it makes goes around a hole of
+  /// some view that the loops kept so far do not account for: `loop_holes` returns, for a closed
+  /// polyline (grid-frame positions), one bit per silhouette hole (set: the polyline's projection
+  /// encloses the hole an odd number of times), and the bit vectors of the kept loops must be
+  /// linearly independent over Z2. Unset: the §5.1.4 test and the max_loops cap alone.
+  std::function<std::vector<std::uint64_t>(const std::vector<Vec3>&)> loop_holes;
   bool trim_tips = true;    ///< cut terminal branches back to where their zone reaches the end (trim_tips)
   bool hull_radii = false;  ///< radii = distance to the hull boundary (else Eq. 5.5's minimum)
 };
