@@ -416,6 +416,36 @@ TEST(NaiveSkeleton, loops_of_a_genus_two_cloud_go_around_its_two_holes) {
   EXPECT_NE(mask[0], mask[1]) << "both loops go around the same holes";
 }
 
+TEST(NaiveSkeleton, loop_of_a_cloud_goes_around_a_thin_handle) {
+  // A unit ball with a ring handle (core radius 0.6 around (1.2, 0, 0) in the xy plane, tube
+  // 0.25): the perceptual core prunes the handle as a terminal branch once the tree has cut it;
+  // the loop must come back around the handle's hole, not as a sliver beside the ball.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal;
+  constexpr double R = 0.6, r = 0.25, cx = 1.2;
+  const auto in_handle = [&](const Eigen::RowVector3d& p) { return std::hypot(std::hypot(p.x() - cx, p.y()) - R, p.z()) < r; };
+  std::vector<Eigen::RowVector3d> kept;
+  for (int k = 0; k < 6000; ++k) {
+    const Eigen::RowVector3d p = Eigen::RowVector3d(normal(rng), normal(rng), normal(rng)).normalized();
+    if (!in_handle(p)) kept.push_back(p);
+  }
+  const Eigen::MatrixX3d ring = torus_samples(R, r, 3600, 13);
+  for (Eigen::Index i = 0; i < ring.rows(); ++i) {
+    const Eigen::RowVector3d p = ring.row(i) + Eigen::RowVector3d(cx, 0, 0);
+    if (p.norm() > 1.0) kept.push_back(p);
+  }
+  TriMesh cloud;
+  cloud.V.resize(static_cast<Eigen::Index>(kept.size()), 3);
+  for (std::size_t i = 0; i < kept.size(); ++i) cloud.V.row(static_cast<Eigen::Index>(i)) = kept[i];
+  const auto result = compute_naive_skeleton(cloud, test_options());
+  const auto s = compute_stats(result.graph);
+  EXPECT_EQ(s.components, 1);
+  ASSERT_EQ(s.loops, 1);
+  const auto cycles = fundamental_cycles(result.graph);
+  ASSERT_EQ(cycles.size(), 1u);
+  EXPECT_TRUE(encloses(result.graph, cycles[0], Eigen::Vector2d(cx + 0.15, 0.0)));
+}
+
 TEST(NaiveSkeleton, same_result_with_one_and_two_threads) {
   const TriMesh torus = test::torus(1.0, 0.3, 64, 24);
   NaiveSkeletonOptions o = test_options();
