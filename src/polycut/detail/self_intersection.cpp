@@ -7,11 +7,21 @@
 #include <unordered_map>
 #include <vector>
 
+#include <tetgen.h>
+
 namespace polyskel::polycut::detail {
 
 namespace {
 
-double orient(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) { return (b - a).dot((c - a).cross(d - a)); }
+/// The sign of the orientation of a, b, c, d with Shewchuk's adaptive exact predicate (TetGen's,
+/// initialised by find_self_intersection). Exact because TetGen decides with it whether facets
+/// intersect: a floating-point orientation reads the round-off of the midpoints split into nearly
+/// coplanar triangles (surface_refinement.h, split_chart_chords) as crossings that are not there.
+double orient(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  std::array<double, 3> pa{a.x(), a.y(), a.z()}, pb{b.x(), b.y(), b.z()}, pc{c.x(), c.y(), c.z()},
+      pd{d.x(), d.y(), d.z()};
+  return ::orient3d(pa.data(), pb.data(), pc.data(), pd.data());
+}
 
 int sign(double x) { return (x > 0.0) - (x < 0.0); }
 
@@ -68,7 +78,10 @@ std::optional<std::pair<int, int>> find_self_intersection(const TriMesh& mesh) {
   }
   mean_extent /= n_faces;
   const Vec3 origin = lo.colwise().minCoeff().transpose();
-  const double extent = (hi.colwise().maxCoeff().transpose() - origin).maxCoeff();
+  const Vec3 box_extent = hi.colwise().maxCoeff().transpose() - origin;
+  const double extent = box_extent.maxCoeff();
+  // The static filter bound of the exact predicate, from the coordinate ranges (as TetGen does).
+  ::exactinit(0, 0, 0, box_extent.x(), box_extent.y(), box_extent.z());
   const double cell = std::max({2.0 * mean_extent, extent / 256.0, 1e-300});
   auto cell_of = [&](double x, int c) { return static_cast<long>(std::floor((x - origin(c)) / cell)); };
   auto key = [](long x, long y, long z) { return (x * 73856093L) ^ (y * 19349663L) ^ (z * 83492791L); };
