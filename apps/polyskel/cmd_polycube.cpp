@@ -164,6 +164,8 @@ int run_polycube(PolycubeArguments& a) {
                           {"flipped_triangles", volume->n_flipped_faces},
                           {"flipped_triangles_before_improvement", volume->n_flipped_faces_initial},
                           {"split_chords", volume->n_split_chords},
+                          {"split_long_edges", volume->surface_refinement.n_split_edges},
+                          {"triangles", volume->surface.n_faces()},
                           {"absorbed_small_charts", volume->small_charts.n_absorbed},
                           {"boundary_refinement", boundary_refinement_json(volume->boundary_refinement,
                                                                            a.volume.boundary_refinement.enabled)},
@@ -317,6 +319,10 @@ void register_polycube(CLI::App& app, const GlobalOptions& /*global*/) {
       ->check(CLI::NonNegativeNumber)->capture_default_str();
   command->add_option("--hex-count", a->volume.quantization.target_hex_count, "hex count aimed at when --hex-size is 0")
       ->check(CLI::PositiveNumber)->capture_default_str();
+  command->add_option("--max-edge-hexes", a->volume.surface_refinement.max_edge_in_hexes,
+                      "before the volume stages, split surface edges longer than this many hex sizes "
+                      "(coarse tessellations: 2; 0: never)")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
   command->add_option("--tet-volume", a->volume.tet_meshing.max_volume_rel,
                       "TetGen volume bound, x the regular tet of the mean surface edge")
       ->check(CLI::PositiveNumber)->capture_default_str();

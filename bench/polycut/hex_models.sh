@@ -6,6 +6,7 @@
 # Prints one table row per model: wall and CPU (user + sys) seconds of the whole run, stage
 # seconds (wall), hexes, map flips, SJ min/mean (ours and the checker's), Hausdorff, distortion.
 # On a shared machine the wall times are inflated by the load; the CPU time much less.
+# POLYSKEL_POLYCUBE_FLAGS: extra `polyskel polycube` options for every model (e.g. "--max-edge-hexes 2").
 set -euo pipefail
 polyskel=${1:?polyskel binary}; out=${2:?output folder}; shift 2
 here=$(cd "$(dirname "$0")/../.." && pwd)
@@ -28,7 +29,7 @@ for spec in "${models[@]}"; do
   name=$(basename "${mesh%.*}")
   dir="$out/$name"
   start=$(date +%s.%N)
-  if ! /usr/bin/time -f "%U %S" -o "$out/$name.cpu" "$polyskel" -q polycube "$mesh" -o "$dir" -c "$c" --stage hex \
+  if ! /usr/bin/time -f "%U %S" -o "$out/$name.cpu" "$polyskel" -q polycube "$mesh" -o "$dir" -c "$c" --stage hex ${POLYSKEL_POLYCUBE_FLAGS:-} \
        > "$out/$name.log" 2>&1; then
     echo "| $name | failed: $(tail -1 "$out/$name.log") |"; continue
   fi

@@ -7,11 +7,13 @@
 #include "polyskel/core/log.h"
 #include "polyskel/geometry/mesh_measures.h"
 #include "polyskel/polycut/polycube_deformation.h"
+#include "polyskel/polycut/surface_refinement.h"
 
 namespace polyskel::polycut {
 
 void PolycubeVolumeOptions::validate() const {
   small_charts.validate();
+  surface_refinement.validate();
   tet_meshing.validate();
   boundary_refinement.validate();
   positioning.validate();
@@ -47,6 +49,35 @@ void refine_labeling_on_tentative_polycube(PolycubeVolumeResult& result, TetMesh
   result.surface = std::move(split);
   result.n_split_chords += chords;
   volume = tetrahedralize_interior(result.surface, options.tet_meshing);
+}
+
+/// Long edges (surface_refinement.h), then chart chords (split_chart_chords) of result.surface,
+/// which holds the input with its absorbed labelling. Midpoints between nearly coplanar slivers
+/// can make the surface self-intersect by round-off: then the chords alone are tried, then none.
+void split_surface_for_volume(PolycubeVolumeResult& result, const TriMesh& input_surface,
+                              const PolycubeVolumeOptions& options) {
+  const TriMesh unsplit_surface = result.surface;
+  const Labeling unsplit_labeling = result.labeling;
+  result.surface_refinement =
+      refine_surface_for_hex_size(result.surface, result.labeling, options.quantization, options.surface_refinement);
+  result.n_split_chords = split_chart_chords(result.surface, result.labeling);
+  const auto intersects_by_round_off = [&] {
+    return detail::find_self_intersection(result.surface) && !detail::find_self_intersection(input_surface);
+  };
+  if (result.surface_refinement.n_split_edges > 0 && intersects_by_round_off()) {
+    logger().warn("splitting {} long edges made the surface self-intersect by round-off: they are kept",
+                  result.surface_refinement.n_split_edges);
+    result.surface = unsplit_surface;
+    result.labeling = unsplit_labeling;
+    result.surface_refinement = {};
+    result.n_split_chords = split_chart_chords(result.surface, result.labeling);
+  }
+  if (result.n_split_chords > 0 && result.surface_refinement.n_split_edges == 0 && intersects_by_round_off()) {
+    logger().warn("chord splitting made the surface self-intersect by round-off: {} chords kept", result.n_split_chords);
+    result.surface = unsplit_surface;
+    result.labeling = unsplit_labeling;
+    result.n_split_chords = 0;
+  }
 }
 
 }  // namespace
@@ -88,15 +119,7 @@ PolycubeVolumeResult run_polycube_volume(const TriMesh& input_surface, const Lab
   Labeling absorbed_labeling = input_labeling;
   result.small_charts = absorb_small_charts(input_surface, absorbed_labeling, options.small_charts);
   result.labeling = absorbed_labeling;
-  result.n_split_chords = split_chart_chords(result.surface, result.labeling);
-  if (result.n_split_chords > 0 && detail::find_self_intersection(result.surface) &&
-      !detail::find_self_intersection(input_surface)) {
-    // Rounding of a midpoint between nearly coplanar slivers: keep the input as it is.
-    logger().warn("chord splitting made the surface self-intersect by round-off: {} chords kept", result.n_split_chords);
-    result.surface = input_surface;
-    result.labeling = absorbed_labeling;
-    result.n_split_chords = 0;
-  }
+  split_surface_for_volume(result, input_surface, options);
   TetMeshingResult volume = tetrahedralize_interior(result.surface, options.tet_meshing);
   result.times.emplace_back("tet meshing", timer.seconds());
   if (options.boundary_refinement.enabled) {

@@ -1,6 +1,7 @@
 # Volumetric stages of PolyCut (tets, deformation, positioning, map, hex), owned by the volume work.
 set(POLYCUT_VOLUME_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/small_chart_absorption.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/surface_refinement.cpp
   ${CMAKE_CURRENT_LIST_DIR}/tet_meshing.cpp
   ${CMAKE_CURRENT_LIST_DIR}/polycube_deformation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/boundary_refinement.cpp

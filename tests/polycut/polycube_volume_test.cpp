@@ -24,11 +24,12 @@ TEST_P(LBlockPipeline, gives_an_exact_polycube_and_a_valid_map) {
   EXPECT_LE(result.planarity_residual_rel, 1e-9);
   EXPECT_EQ(result.n_inverted_tets, 0);
   EXPECT_EQ(result.n_flipped_faces, 0);
-  // The map's connectivity is the input's with its chart chords split: same input vertices first.
+  // The map's connectivity is the input's with its long edges and chart chords split: same input vertices first.
   EXPECT_EQ(result.polycube.F, result.surface.F);
   ASSERT_GE(result.surface.n_vertices(), shape.mesh.n_vertices());
   EXPECT_TRUE((result.surface.V.topRows(shape.mesh.n_vertices()).array() == shape.mesh.V.array()).all());
-  EXPECT_EQ(result.surface.n_faces(), shape.mesh.n_faces() + 2 * result.n_split_chords);
+  EXPECT_EQ(result.surface.n_faces(),
+            shape.mesh.n_faces() + 2 * (result.surface_refinement.n_split_edges + result.n_split_chords));
   EXPECT_EQ(result.polycube_tets.T, result.tets.T);
   // tets, [boundary refinement,] positioning, map, quantisation, hexes, smoothing, hex metrics
   EXPECT_EQ(result.times.size(), GetParam() ? 8u : 7u);

@@ -1,5 +1,6 @@
 # Tests of the volumetric PolyCut stages.
 set(POLYCUT_VOLUME_TESTS
+  ${CMAKE_CURRENT_LIST_DIR}/surface_refinement_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/tet_meshing_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/boundary_refinement_test.cpp
   ${CMAKE_CURRENT_LIST_DIR}/polycube_positioning_test.cpp

@@ -17,11 +17,14 @@
 #include "polyskel/polycut/map_distortion.h"
 #include "polyskel/polycut/small_chart_absorption.h"
 #include "polyskel/polycut/surface_map.h"
+#include "polyskel/polycut/surface_refinement.h"
 
 namespace polyskel::polycut {
 
 struct PolycubeVolumeOptions {
   SmallChartAbsorptionOptions small_charts;
+  /// Long edges split down to the hex size before the volume stages (surface_refinement.h).
+  SurfaceRefinementOptions surface_refinement;
   TetMeshingOptions tet_meshing;
   /// §2.4.3 boundary refinement (Eq. 2.5) on the tentative PolyCube, before the positioning.
   BoundaryRefinementOptions boundary_refinement;
@@ -37,9 +40,10 @@ struct PolycubeVolumeOptions {
 };
 
 struct PolycubeVolumeResult {
-  TriMesh surface;           ///< the input with its chart chords split (split_chart_chords): same geometry
+  TriMesh surface;           ///< the input with its long edges and chart chords split: same geometry
   Labeling labeling;         ///< its labelling (the input's after absorb_small_charts; split triangles keep their label)
   SmallChartAbsorptionStats small_charts;
+  SurfaceRefinementStats surface_refinement;
   BoundaryRefinementResult boundary_refinement;
   int n_split_chords = 0;
   TetMesh tets;              ///< tet mesh of the input interior (surface vertices first)
