@@ -51,7 +51,7 @@ class SoftMinEnergy {
  public:
   SoftMinEnergy(Eigen::MatrixX3d& V, const Eigen::Matrix<int, Eigen::Dynamic, 8>& H, const std::vector<int>& hexes,
                 const std::vector<PatchVertex>& patch)
-      : V_(V), H_(H), hexes_(hexes), patch_(patch), start_(patch.size(), Vec3::Zero()) {
+      : V_(V), hexes_(hexes), patch_(patch), start_(patch.size(), Vec3::Zero()) {
     int n = 0;
     for (size_t i = 0; i < patch.size(); ++i) {
       start_[i] = V.row(patch[i].vertex).transpose();
@@ -61,6 +61,21 @@ class SoftMinEnergy {
       for (Eigen::Index k = 0; k < patch[i].directions.rows(); ++k) reach_.push_back(patch[i].reach);
     }
     n_variables_ = n;
+    // The hexes' corners contiguous (H is column-major), and for each corner's four vertices
+    // their patch index (-1: fixed), once: the gradient gather below runs at every evaluation.
+    hex_vertices_.resize(8 * hexes.size());
+    corner_slots_.resize(8 * hexes.size());
+    for (size_t h = 0; h < hexes.size(); ++h)
+      for (int c = 0; c < 8; ++c) {
+        const size_t i = 8 * h + static_cast<size_t>(c);
+        hex_vertices_[i] = H(hexes[h], c);
+        const auto& nb = kCornerNeighbours[static_cast<size_t>(c)];
+        const std::array<int, 4> corner_vertices{H(hexes[h], c), H(hexes[h], nb[0]), H(hexes[h], nb[1]), H(hexes[h], nb[2])};
+        for (size_t k = 0; k < 4; ++k) {
+          const auto it = local_of_.find(corner_vertices[k]);
+          corner_slots_[i][k] = it == local_of_.end() ? -1 : it->second;
+        }
+      }
   }
 
   [[nodiscard]] int n_variables() const { return n_variables_; }
@@ -85,11 +100,10 @@ class SoftMinEnergy {
     gradients_.resize(8 * hexes_.size());
     smallest = std::numeric_limits<double>::infinity();
     for (size_t h = 0; h < hexes_.size(); ++h) {
-      std::array<int, 8> hex{};  // H is column-major: a hex's corners are not contiguous
-      for (int c = 0; c < 8; ++c) hex[static_cast<size_t>(c)] = H_(hexes_[h], c);
+      const int* hex = &hex_vertices_[8 * h];
       for (int c = 0; c < 8; ++c) {
         const size_t i = 8 * h + static_cast<size_t>(c);
-        if (!corner_scaled_jacobian(V_, hex.data(), c, values_[i], &gradients_[i])) return std::numeric_limits<double>::infinity();
+        if (!corner_scaled_jacobian(V_, hex, c, values_[i], &gradients_[i])) return std::numeric_limits<double>::infinity();
         smallest = std::min(smallest, values_[i]);
       }
     }
@@ -105,15 +119,13 @@ class SoftMinEnergy {
         const size_t i = 8 * h + static_cast<size_t>(c);
         const double w = values_[i] / sum;
         if (w < 1e-300) continue;
-        const auto& n = kCornerNeighbours[static_cast<size_t>(c)];
-        const std::array<int, 4> corner_vertices{H_(hexes_[h], c), H_(hexes_[h], n[0]), H_(hexes_[h], n[1]), H_(hexes_[h], n[2])};
         for (size_t k = 0; k < 4; ++k) {
-          const auto it = local_of_.find(corner_vertices[k]);
-          if (it == local_of_.end()) continue;
-          const PatchVertex& pv = patch_[static_cast<size_t>(it->second)];
+          const int local = corner_slots_[i][k];
+          if (local < 0) continue;
+          const PatchVertex& pv = patch_[static_cast<size_t>(local)];
           const Vec3 g = -w * gradients_[i].col(static_cast<Eigen::Index>(k));  // minus: the energy is -soft_min
           for (Eigen::Index d = 0; d < pv.directions.rows(); ++d)
-            gradient(first_variable_[static_cast<size_t>(it->second)] + d) += pv.length * pv.directions.row(d).dot(g);
+            gradient(first_variable_[static_cast<size_t>(local)] + d) += pv.length * pv.directions.row(d).dot(g);
         }
       }
     double barrier = 0.0;
@@ -127,12 +139,13 @@ class SoftMinEnergy {
 
  private:
   Eigen::MatrixX3d& V_;
-  const Eigen::Matrix<int, Eigen::Dynamic, 8>& H_;
   const std::vector<int>& hexes_;
   const std::vector<PatchVertex>& patch_;
   std::vector<double> reach_;  // per variable
   std::vector<Vec3> start_;
   std::unordered_map<int, int> local_of_;
+  std::vector<int> hex_vertices_;                 ///< 8 per hex, in corner order
+  std::vector<std::array<int, 4>> corner_slots_;  ///< per corner: patch index of its 4 vertices, or -1
   std::vector<int> first_variable_;
   int n_variables_ = 0;
   std::vector<double> values_;
