@@ -232,6 +232,25 @@ detail::FoldoverFreeStats improve_surface_map(const TriMesh& surface, const Labe
     untangling.n_evaluations += whole.n_evaluations;
     logger().debug("surface map untangling: {} flipped -> {} near the flips -> {} on whole charts", n_flipped_initially,
                    untangling.n_inverted_after, whole.n_inverted_after);
+    if (whole.n_inverted_after > 0 && options.slide_on_edges) {
+      // The charts still folded again, their boundary vertices sliding along their PolyCube edges
+      // too: with the arc-length placement fixed, a triangle next to a reflex corner of a concave
+      // face can have no unfolded position (fertility c = 2.5: a +Z chart of 2267 triangles kept 4).
+      // Their boundary vertices move although the charts across are not folded (the barrier of
+      // those charts' triangles keeps them unfolded).
+      const std::vector<int> folded = chart_flips(P);
+      std::fill(frozen.begin(), frozen.end(), 1);
+      for (int f = 0; f < surface.n_faces(); ++f)
+        if (folded[static_cast<size_t>(charts.chart_of_face(f))] > 0)
+          for (int k = 0; k < 3; ++k) frozen[static_cast<size_t>(surface.F(f, k))] = 0;
+      set_free(true, frozen);
+      const detail::FoldoverFreeStats sliding =
+          detail::optimise_foldover_free(usable, free_mask, P, options.surface_untangling);
+      untangling.n_outer_iterations += sliding.n_outer_iterations;
+      untangling.n_evaluations += sliding.n_evaluations;
+      logger().debug("surface map untangling: {} -> {} flipped with the folded charts' boundaries sliding",
+                     whole.n_inverted_after, sliding.n_inverted_after);
+    }
     std::fill(frozen.begin(), frozen.end(), 0);
   }
   set_free(false, frozen);
@@ -242,11 +261,15 @@ detail::FoldoverFreeStats improve_surface_map(const TriMesh& surface, const Labe
   const std::vector<int> flips = chart_flips(P);
   int n_frozen_charts = 0;
   for (int f = 0; f < surface.n_faces(); ++f) {
-    if (flips[static_cast<size_t>(charts.chart_of_face(f))] == 0) continue;
+    const auto c = static_cast<size_t>(charts.chart_of_face(f));
+    if (flips[c] == 0) continue;
+    // Back to the initial embedding unless the optimisation left fewer flips (each flip costs
+    // inverted tets above it and a fold of the hexes there).
+    const bool back_to_initial = flips[c] >= initial_flips[c];
     for (int k = 0; k < 3; ++k) {
       const int v = surface.F(f, k);
       frozen[static_cast<size_t>(v)] = 1;
-      if (charts.interior_label(v) >= 0) P.row(v) = initial.row(v);
+      if (back_to_initial) P.row(v) = initial.row(v);  // boundary vertices too: they may have slid
     }
   }
   for (int n : flips) n_frozen_charts += n > 0 ? 1 : 0;
