@@ -185,6 +185,7 @@ int run_polycube(PolycubeArguments& a) {
                        {"quantised_inverted_tets", q.n_inverted_tets},
                        {"quantised_flipped_triangles", q.n_flipped_faces},
                        {"unlocated_vertices", volume->hex.n_unlocated_vertices},
+                       {"located_where_folded", volume->hex_located_where_folded},
                        {"smoothing_inverted_corners_before", volume->hex_smoothing.n_inverted_corners_before},
                        {"smoothing_inverted_corners_after", volume->hex_smoothing.n_inverted_corners_after},
                        {"smoothing_sliding_vertices", volume->hex_smoothing.n_sliding_vertices},

@@ -10,7 +10,8 @@
 //                                              moves kept by the smoothing passes); POLYSKEL_DEBUG=1 logs each pass
 // KEY: hex_count, padding, slide_reach, sweeps, threshold, worst_reach, fidelity, rings, quality, no_sliding (=1),
 // search_rounds, patch_rounds, patch_rings, patch_reach, surface_theta (the surface map improvement's area weight), exact_location (1: grid points located in
-// the PolyCube tets through the exact inverse of the quantisation; map mode takes KEY=VALUE after CACHE too).
+// the PolyCube tets through the exact inverse of the quantisation, 2: only where the quantised tets fold, folded_rings
+// cells around them; retry=0: no second meshing where the quantised tets fold when hexes are inverted; map mode takes KEY=VALUE after CACHE too).
 //   polycut_hex_stages check CACHE               whether the PolyCube surface of CACHE self-intersects
 #include <fmt/core.h>
 
@@ -98,7 +99,13 @@ void apply_option(polycut::PolycubeVolumeOptions& o, const std::string& key, dou
   else if (key == "quality") o.hex_smoothing.quality_threshold = value;
   else if (key == "no_sliding") o.hex_smoothing.slide_boundary = value == 0.0;
   else if (key == "surface_theta") o.surface_map.surface_energy.theta = value;
-  else if (key == "exact_location") o.hex_meshing.locate_in_polycube = value != 0.0;
+  else if (key == "exact_location") {  // 0 quantised tets, 1 exact inverse, 2 exact inverse where folded
+    using Location = polycut::HexMeshingOptions::Location;
+    o.hex_meshing.location = value == 1.0 ? Location::exact_inverse
+                             : value == 2.0 ? Location::exact_inverse_where_folded
+                                            : Location::quantised_tets;
+  } else if (key == "folded_rings") o.hex_meshing.folded_region_rings = static_cast<int>(value);
+  else if (key == "retry") o.hex_meshing.retry_where_folded = value != 0.0;
   else if (key == "search_rounds") o.hex_smoothing.search_rounds = static_cast<int>(value);
   else if (key == "patch_rounds") o.hex_smoothing.patch_rounds = static_cast<int>(value);
   else if (key == "patch_rings") o.hex_smoothing.patch_rings = static_cast<int>(value);
@@ -150,10 +157,10 @@ int run(int argc, char** argv) {
     for (const auto& [stage, seconds] : r.times) smoothing += stage == "hex smoothing" ? seconds : 0.0;
     fmt::print("{{\"hexes\": {}, \"sj_min\": {:.4f}, \"sj_mean\": {:.4f}, \"sj_p01\": {:.4f}, \"inverted_hexes\": {}, "
                "\"hausdorff_pct\": {:.3f}, \"surface_to_hex_pct\": {:.3f}, \"hex_to_surface_pct\": {:.3f}, "
-               "\"quantised_inverted_tets\": {}, \"worst_hex_moves\": {}, \"patches\": {}, \"fidelity_moves\": {}, \"smoothing_s\": {:.1f}}}\n",
+               "\"quantised_inverted_tets\": {}, \"located_where_folded\": {}, \"worst_hex_moves\": {}, \"patches\": {}, \"fidelity_moves\": {}, \"smoothing_s\": {:.1f}}}\n",
                r.hex.hexes.H.rows(), r.hex_quality.min, r.hex_quality.mean, r.hex_quality.p01, r.hex_quality.n_inverted,
                100.0 * r.hausdorff_rel, 100.0 * r.hausdorff.surface_to_boundary / r.input_diagonal,
-               100.0 * r.hausdorff.boundary_to_surface / r.input_diagonal, r.quantized.n_inverted_tets,
+               100.0 * r.hausdorff.boundary_to_surface / r.input_diagonal, r.quantized.n_inverted_tets, r.hex_located_where_folded,
                r.hex_smoothing.n_worst_hex_moves, r.hex_smoothing.n_patch_moves, r.hex_smoothing.n_fidelity_moves, smoothing);
     return 0;
   }

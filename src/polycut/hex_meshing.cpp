@@ -21,6 +21,7 @@ void HexMeshingOptions::validate() const {
   if (!(location_tolerance >= 0.0) || !std::isfinite(location_tolerance))
     throw InvalidInputError("HexMeshingOptions.location_tolerance must be >= 0");
   if (!(padding >= 0.0 && padding < 0.5)) throw InvalidInputError("HexMeshingOptions.padding must be in [0, 0.5)");
+  if (folded_region_rings < 0) throw InvalidInputError("HexMeshingOptions.folded_region_rings must be >= 0");
 }
 
 namespace {
@@ -111,6 +112,67 @@ class TetBins {
   std::vector<int> start_, items_;
 };
 
+/// The exact inverse in the cells where the straight quantised tets fold, the straight quantised
+/// tets elsewhere (HexMeshingOptions::Location::exact_inverse_where_folded). A grid point is
+/// decided by its cell floor(g), as TetBins::locate bins it.
+class FoldAwareLocator {
+ public:
+  FoldAwareLocator(const TetBins& straight, const TetBins& exact, std::vector<char> exact_cell)
+      : straight_(straight), exact_(exact), exact_cell_(std::move(exact_cell)) {}
+
+  [[nodiscard]] const Eigen::Vector3i& lo() const { return straight_.lo(); }
+  [[nodiscard]] const Eigen::Vector3i& size() const { return straight_.size(); }
+  [[nodiscard]] int n_exact_cells() const {
+    return static_cast<int>(std::count(exact_cell_.begin(), exact_cell_.end(), 1));
+  }
+
+  std::pair<int, Eigen::Vector4d> locate(const Vec3& g) const {
+    const Eigen::Vector3i cell(static_cast<int>(std::floor(g(0))), static_cast<int>(std::floor(g(1))),
+                               static_cast<int>(std::floor(g(2))));
+    return in_exact_region(cell) ? exact_.locate(g) : straight_.locate(g);
+  }
+
+ private:
+  [[nodiscard]] bool in_exact_region(const Eigen::Vector3i& cell) const {
+    const Eigen::Vector3i c = cell - lo();
+    if ((c.array() < 0).any() || (c.array() >= size().array()).any()) return false;
+    return exact_cell_[static_cast<size_t>((c(2) * size()(1) + c(1)) * size()(0) + c(0))] != 0;
+  }
+  const TetBins& straight_;
+  const TetBins& exact_;
+  std::vector<char> exact_cell_;  // per cell of the straight bins' box
+};
+
+/// Cells of the box (lo, size) met by the bounding box of a straight quantised tet that is
+/// inverted or flat, or of a flipped quantised surface triangle (in Q and in the exact images
+/// `exact`: the untangling moved Q's interior vertices), grown by `rings` cells per axis.
+std::vector<char> folded_cells(const Eigen::MatrixX3d& Q, const Eigen::MatrixX3d& exact, const TetMatrix& T,
+                               const Eigen::MatrixX3i& flipped_triangles, const Eigen::Vector3i& lo,
+                               const Eigen::Vector3i& size, int rings) {
+  std::vector<char> cells(static_cast<size_t>(size.prod()), 0);
+  auto mark = [&](auto&& vertices, int n) {
+    Eigen::Vector3i a = Eigen::Vector3i::Constant(std::numeric_limits<int>::max());
+    Eigen::Vector3i b = Eigen::Vector3i::Constant(std::numeric_limits<int>::min());
+    for (int c = 0; c < n; ++c)
+      for (const Eigen::MatrixX3d* positions : {&Q, &exact})
+        for (int d = 0; d < 3; ++d) {
+          const auto x = static_cast<int>(std::floor((*positions)(vertices(c), d)));
+          a(d) = std::min(a(d), x - rings);
+          b(d) = std::max(b(d), x + rings);
+        }
+    a = (a - lo).cwiseMax(0);
+    b = (b - lo).cwiseMin(size - Eigen::Vector3i::Ones());
+    for (int k = a(2); k <= b(2); ++k)
+      for (int j = a(1); j <= b(1); ++j)
+        for (int i = a(0); i <= b(0); ++i) cells[static_cast<size_t>((k * size(1) + j) * size(0) + i)] = 1;
+  };
+  for (int t = 0; t < T.rows(); ++t)
+    if (!(tet_signed_volume(Q, T, t) > 0.0)) mark([&](int c) { return T(t, c); }, 4);
+  for (Eigen::Index f = 0; f < flipped_triangles.rows(); ++f)
+    mark([&](int c) { return flipped_triangles(f, c); }, 3);
+  return cells;
+}
+
 // VTK/MEDIT hex corners as offsets of the cell's lowest corner.
 constexpr std::array<std::array<int, 3>, 8> kCorner = {{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0},
                                                          {0, 0, 1}, {1, 0, 1}, {1, 1, 1}, {0, 1, 1}}};
@@ -122,7 +184,9 @@ constexpr std::array<std::array<int, 4>, 6> kHexFace = {{{0, 3, 2, 1}, {4, 5, 6,
 
 namespace {
 
-HexMeshingResult build_hex_mesh_located(const TetMesh& input_tets, const TetBins& bins, int n_surface_vertices,
+/// `Locator`: TetBins or FoldAwareLocator (lo(), size(), locate(g)).
+template <typename Locator>
+HexMeshingResult build_hex_mesh_located(const TetMesh& input_tets, const Locator& bins, int n_surface_vertices,
                                         const HexMeshingOptions& options) {
   const Eigen::Vector3i lo = bins.lo(), size = bins.size();
   const double tol = options.location_tolerance;
@@ -280,13 +344,26 @@ HexMeshingResult build_hex_mesh(const TetMesh& input_tets, const Eigen::MatrixX3
 HexMeshingResult build_hex_mesh(const TetMesh& input_tets, const Eigen::MatrixX3d& polycube_positions,
                                 const PolycubeQuantizationResult& quantization, int n_surface_vertices,
                                 const HexMeshingOptions& options) {
+  using Location = HexMeshingOptions::Location;
+  if (options.location == Location::quantised_tets)
+    return build_hex_mesh(input_tets, quantization.V, n_surface_vertices, options);
   check_hex_meshing_inputs(input_tets, polycube_positions, n_surface_vertices, options);
   // The bins hold each tet by the box of its vertices' exact images (not the untangled V).
   Eigen::MatrixX3d exact_images(polycube_positions.rows(), 3);
   for (Eigen::Index v = 0; v < polycube_positions.rows(); ++v)
     exact_images.row(v) = polycube_to_grid(quantization, polycube_positions.row(v).transpose()).transpose();
-  return build_hex_mesh_located(input_tets, TetBins(exact_images, input_tets.T, &polycube_positions, &quantization),
-                                n_surface_vertices, options);
+  const TetBins exact(exact_images, input_tets.T, &polycube_positions, &quantization);
+  if (options.location == Location::exact_inverse)
+    return build_hex_mesh_located(input_tets, exact, n_surface_vertices, options);
+  if (quantization.V.rows() != input_tets.V.rows())
+    throw InvalidInputError("build_hex_mesh: the quantised PolyCube is not of this tet mesh");
+  const TetBins straight(quantization.V, input_tets.T);
+  const FoldAwareLocator locator(straight, exact,
+                                 folded_cells(quantization.V, exact_images, input_tets.T, quantization.flipped_triangles,
+                                              straight.lo(), straight.size(), options.folded_region_rings));
+  logger().debug("hex meshing: {} of {} grid cells located through the exact inverse (folded quantised tets)",
+                 locator.n_exact_cells(), straight.size().prod());
+  return build_hex_mesh_located(input_tets, locator, n_surface_vertices, options);
 }
 
 }  // namespace polyskel::polycut

@@ -139,11 +139,15 @@ PolycubeQuantizationResult quantize_polycube(const TetMesh& polycube, const Eige
   result.n_inverted_tets_before_untangling = untangling.n_inverted_before;
   result.n_inverted_tets = count_inverted_tets(Q, polycube.T);
   result.n_hexes = static_cast<int>(std::lround(total_volume(Q, polycube.T)));
+  std::vector<int> flipped;
   for (int f = 0; f < F.rows(); ++f) {
     const Vec3 a = Q.row(F(f, 0)).transpose();
     const Vec3 n = (Vec3(Q.row(F(f, 1)).transpose()) - a).cross(Vec3(Q.row(F(f, 2)).transpose()) - a);
-    result.n_flipped_faces += n.dot(label_direction(labeling(f))) > 0.0 ? 0 : 1;
+    if (!(n.dot(label_direction(labeling(f))) > 0.0)) flipped.push_back(f);
   }
+  result.n_flipped_faces = static_cast<int>(flipped.size());
+  result.flipped_triangles.resize(static_cast<Eigen::Index>(flipped.size()), 3);
+  for (size_t i = 0; i < flipped.size(); ++i) result.flipped_triangles.row(static_cast<Eigen::Index>(i)) = F.row(flipped[i]);
   result.V = std::move(Q);
   logger().debug("quantisation: H = {:.4g}, {} hexes, {} planes shifted, inverted tets {} -> {}, {} flipped faces",
                  h, result.n_hexes, result.n_planes_shifted, result.n_inverted_tets_before_untangling,

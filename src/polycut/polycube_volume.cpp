@@ -82,18 +82,13 @@ void split_surface_for_volume(PolycubeVolumeResult& result, const TriMesh& input
 
 }  // namespace
 
-void build_polycube_hex_mesh(PolycubeVolumeResult& result, const PolycubeVolumeOptions& options,
-                             const ProgressCallback& progress) {
+namespace {
+
+/// Hex mesh, smoothing and metrics of result.quantized with the grid points located as `meshing` says.
+void mesh_smooth_and_measure(PolycubeVolumeResult& result, const PolycubeVolumeOptions& options,
+                             const HexMeshingOptions& meshing) {
   Timer timer;
-  report_progress(progress, "quantisation", 0.0);
-  result.quantized = quantize_polycube(result.polycube_tets, result.surface.F, result.labeling, result.planes, options.quantization);
-  result.times.emplace_back("quantisation", timer.seconds());
-  timer.reset();
-  report_progress(progress, "hex meshing", 0.0);
-  result.hex = options.hex_meshing.locate_in_polycube
-                   ? build_hex_mesh(result.tets, result.polycube_tets.V, result.quantized, result.surface.n_vertices(),
-                                    options.hex_meshing)
-                   : build_hex_mesh(result.tets, result.quantized.V, result.surface.n_vertices(), options.hex_meshing);
+  result.hex = build_hex_mesh(result.tets, result.polycube_tets.V, result.quantized, result.surface.n_vertices(), meshing);
   result.times.emplace_back("hex meshing", timer.seconds());
   timer.reset();
   const HexBoundarySupport support{result.surface, result.labeling, result.chart_of_face, result.hex.grid_V};
@@ -105,6 +100,40 @@ void build_polycube_hex_mesh(PolycubeVolumeResult& result, const PolycubeVolumeO
   result.hausdorff = hausdorff_distance(result.surface, result.hex.hexes.V, result.hex.boundary_quads);
   result.hausdorff_rel = result.input_diagonal > 0.0 ? result.hausdorff.symmetric() / result.input_diagonal : 0.0;
   result.times.emplace_back("hex metrics", timer.seconds());
+}
+
+}  // namespace
+
+void build_polycube_hex_mesh(PolycubeVolumeResult& result, const PolycubeVolumeOptions& options,
+                             const ProgressCallback& progress) {
+  Timer timer;
+  report_progress(progress, "quantisation", 0.0);
+  result.quantized = quantize_polycube(result.polycube_tets, result.surface.F, result.labeling, result.planes, options.quantization);
+  result.times.emplace_back("quantisation", timer.seconds());
+  report_progress(progress, "hex meshing", 0.0);
+  mesh_smooth_and_measure(result, options, options.hex_meshing);
+  const bool folded = result.quantized.n_inverted_tets > 0 || result.quantized.n_flipped_faces > 0;
+  if (options.hex_meshing.retry_where_folded && result.hex_quality.n_inverted > 0 && folded &&
+      options.hex_meshing.location == HexMeshingOptions::Location::quantised_tets) {
+    // Inverted hexes where the quantised tets fold: locate again through the exact inverse there,
+    // and keep whichever mesh has fewer inverted hexes (then the higher minimum).
+    PolycubeVolumeResult retry = result;
+    HexMeshingOptions meshing = options.hex_meshing;
+    meshing.location = HexMeshingOptions::Location::exact_inverse_where_folded;
+    mesh_smooth_and_measure(retry, options, meshing);
+    logger().debug("hex meshing: {} inverted hexes (SJ min {:.4g}) with the straight quantised tets, {} ({:.4g}) with the "
+                   "exact inverse where they fold",
+                   result.hex_quality.n_inverted, result.hex_quality.min, retry.hex_quality.n_inverted, retry.hex_quality.min);
+    const bool better = retry.hex_quality.n_inverted < result.hex_quality.n_inverted ||
+                        (retry.hex_quality.n_inverted == result.hex_quality.n_inverted &&
+                         retry.hex_quality.min > result.hex_quality.min);
+    if (better) {
+      retry.hex_located_where_folded = true;
+      result = std::move(retry);
+    } else {
+      result.times = std::move(retry.times);  // both attempts' times
+    }
+  }
   result.has_hex = true;
   report_progress(progress, "hex meshing", 1.0);
 }

@@ -73,7 +73,7 @@ TEST_P(HexMeshOnShape, locating_in_the_polycube_through_the_exact_inverse_gives_
   PolycubeVolumeResult located = run_polycube_volume(shape.mesh, labeling, options);
   PolycubeVolumeResult exact = located;
   build_polycube_hex_mesh(located, options);
-  options.hex_meshing.locate_in_polycube = true;
+  options.hex_meshing.location = HexMeshingOptions::Location::exact_inverse;
   build_polycube_hex_mesh(exact, options);
   // The inverse of the separable map is exact at the plane integers and between them.
   for (Eigen::Index v = 0; v < exact.polycube_tets.V.rows(); v += 7) {
@@ -89,6 +89,39 @@ TEST_P(HexMeshOnShape, locating_in_the_polycube_through_the_exact_inverse_gives_
   EXPECT_GT(exact.hex_quality.min, 0.0);
   EXPECT_LE(exact.hausdorff.boundary_vertices_to_surface, 1e-9 * exact.input_diagonal);
   EXPECT_LE(exact.hausdorff_rel, 0.05);
+}
+
+TEST_P(HexMeshOnShape, the_exact_inverse_where_the_quantised_tets_fold_keeps_the_grid_elsewhere) {
+  const test::VolumeTestShape shape = test::volume_test_shapes()[static_cast<size_t>(GetParam())];
+  SCOPED_TRACE(shape.name);
+  const Labeling labeling = test::closest_axis_labeling(shape.mesh);
+  PolycubeVolumeOptions options = small_hex_options();
+  options.build_hex_mesh = false;
+  options.hex_smoothing.enabled = false;  // the located grid itself
+  PolycubeVolumeResult straight = run_polycube_volume(shape.mesh, labeling, options);
+  PolycubeVolumeResult folded = straight;
+  build_polycube_hex_mesh(straight, options);
+  options.hex_meshing.location = HexMeshingOptions::Location::exact_inverse_where_folded;
+  // Nothing folds on these shapes: the same hex vertices as the straight location.
+  PolycubeVolumeResult unfolded = folded;
+  build_polycube_hex_mesh(unfolded, options);
+  ASSERT_EQ(unfolded.quantized.flipped_triangles.rows(), 0);
+  EXPECT_EQ(unfolded.hex.hexes.V, straight.hex.hexes.V);
+  // Pretend every fifth surface triangle flipped: those regions switch to the exact inverse, the
+  // grid keeps its cells, every point is located, the hexes stay positive and on the input.
+  folded.quantized = quantize_polycube(folded.polycube_tets, folded.surface.F, folded.labeling, folded.planes,
+                                       options.quantization);
+  Eigen::MatrixX3i pretended(folded.surface.F.rows() / 5, 3);
+  for (Eigen::Index f = 0; f < pretended.rows(); ++f) pretended.row(f) = folded.surface.F.row(5 * f);
+  folded.quantized.flipped_triangles = pretended;
+  folded.hex = build_hex_mesh(folded.tets, folded.polycube_tets.V, folded.quantized, folded.surface.n_vertices(),
+                              options.hex_meshing);
+  EXPECT_EQ(folded.hex.hexes.H.rows(), straight.hex.hexes.H.rows());
+  EXPECT_EQ(folded.hex.n_unlocated_vertices, 0);
+  const ScaledJacobianStats quality = scaled_jacobian_stats(hex_scaled_jacobians(folded.hex.hexes));
+  EXPECT_EQ(quality.n_inverted, 0);
+  const HausdorffDistance distance = hausdorff_distance(folded.surface, folded.hex.hexes.V, folded.hex.boundary_quads);
+  EXPECT_LE(distance.boundary_vertices_to_surface, 1e-9 * folded.input_diagonal);
 }
 
 TEST(HexMesh, explicit_hex_size_on_a_unit_box_gives_its_volume_in_cells) {

@@ -35,13 +35,39 @@ struct HexMeshingOptions {
   /// map improvement and the hex smoothing (which moves the inner copies): measured on spot (same
   /// labelling) inverted hexes 2 -> 0, SJ min -0.034 -> 0.041, 1st percentile 0.18 -> 0.51.
   double padding = 0.3;
-  /// run_polycube_volume: locate the grid points in the PolyCube tets through the exact inverse of
-  /// the quantisation (the second build_hex_mesh) rather than in the quantised tets. Not in the
-  /// thesis. Off by default (session 9, same maps): armadillo c = 4.5 inverted hexes 36 -> 0 (SJ
-  /// min -0.029 -> 0.090) but Hausdorff 2.22 -> 2.58%, spot 0.96 -> 1.10%, and bimba's SJ min
-  /// 0.330 -> 0.226: a plane gap much thinner than H becomes one layer of flat hexes, where the
-  /// straight quantised tets smear it over the tets that straddle it.
-  bool locate_in_polycube = false;
+  /// Where run_polycube_volume locates each grid point g (the tet whose map sends it to the input).
+  enum class Location {
+    /// In the straight tets through the quantised vertices (quantize_polycube's V). Where the
+    /// separable quantisation map bends inside a tet (a plane with different slopes on its two
+    /// sides) a straight tet can invert or its surface triangle flip: the tets then overlap and
+    /// the grid points there are located in the wrong ones (armadillo c = 4.5: 36 inverted hexes
+    /// in one grid layer, session 9).
+    quantised_tets,
+    /// In the PolyCube tets at grid_to_polycube(g), the exact inverse of the quantisation (the
+    /// second build_hex_mesh): inverted quantised tets no longer matter, but a plane gap much
+    /// thinner than H becomes one layer of flat hexes, where the straight quantised tets smear it
+    /// over the tets that straddle it (session 9, same maps: armadillo 36 -> 0 inverted hexes, but
+    /// Hausdorff 2.22 -> 2.58%, spot 0.96 -> 1.10%, bimba SJ min 0.330 -> 0.226).
+    exact_inverse,
+    /// Through the exact inverse in the grid cells the straight quantised tets fold (cells met by
+    /// the bounding box of an inverted or flat quantised tet or of a flipped quantised surface
+    /// triangle, grown by `folded_region_rings` cells), in the straight quantised tets elsewhere.
+    /// Both agree on every tet the quantisation maps affinely, so the two regions join without a
+    /// seam except in tets that straddle a bent plane.
+    exact_inverse_where_folded,
+  };
+  Location location = Location::quantised_tets;
+  /// Cells around the folded ones also located through the exact inverse. 1: every hex whose cell
+  /// meets a folded tet gets all 8 corners from the same (exact) location, since a corner g is
+  /// located by the cell floor(g) and the corners of cell c have floors c .. c + (1, 1, 1).
+  int folded_region_rings = 1;
+  /// run_polycube_volume with `location` = quantised_tets: when the smoothed mesh still has
+  /// inverted hexes and the quantised tets fold, mesh and smooth again with
+  /// exact_inverse_where_folded and keep whichever has fewer inverted hexes (then the higher SJ
+  /// minimum). Not the default location because on spot it costs SJ min 0.377 -> 0.333 and
+  /// Hausdorff 0.93 -> 0.99% (session 10), while on the armadillo (c = 4.5) it removes all 36
+  /// inverted hexes. Ours.
+  bool retry_where_folded = true;
   /// @throws InvalidInputError naming the field.
   void validate() const;
 };
@@ -60,14 +86,16 @@ struct HexMeshingResult {
 HexMeshingResult build_hex_mesh(const TetMesh& input_tets, const Eigen::MatrixX3d& quantized, int n_surface_vertices,
                                 const HexMeshingOptions& options = {});
 
-/// The same, each grid point g located in the PolyCube tets themselves (`polycube_positions`,
-/// rows as input_tets.V) at grid_to_polycube(quantization, g), the exact inverse of the
-/// quantisation, instead of in the straight tets through the quantised vertices. Why: the
-/// separable map is not affine on a tet that straddles a plane with different slopes on its two
-/// sides, so the straight quantised tet can invert (bimba c = 4: 17 after untangling, armadillo
-/// more) and the grid points there are located in the wrong tets; its inverse is affine on every
-/// grid cell, so the hexes inherit only the volume map. The tets are binned by the bounding box of
-/// their quantised vertices, which contains their exact image (the map is monotone per axis).
+/// The same, each grid point located as `options.location` says: quantised_tets as above
+/// (quantization.V), exact_inverse in the PolyCube tets themselves (`polycube_positions`, rows as
+/// input_tets.V) at grid_to_polycube(quantization, g), or exact_inverse_where_folded (the exact
+/// inverse in the cells where quantization.V inverts a tet or quantization.flipped_triangles lie,
+/// quantization.V elsewhere). Why the exact inverse: the separable map is not affine on a tet that
+/// straddles a plane with different slopes on its two sides, so the straight quantised tet can
+/// invert (bimba c = 4: 17 after untangling, armadillo more) and the grid points there are located
+/// in the wrong tets; its inverse is affine on every grid cell, so the hexes inherit only the
+/// volume map. The tets are binned by the bounding box of their quantised vertices' exact images,
+/// which contains their exact image (the map is monotone per axis).
 HexMeshingResult build_hex_mesh(const TetMesh& input_tets, const Eigen::MatrixX3d& polycube_positions,
                                 const PolycubeQuantizationResult& quantization, int n_surface_vertices,
                                 const HexMeshingOptions& options = {});

@@ -49,6 +49,9 @@ struct PolycubeQuantizationResult {
   int n_inverted_tets_before_untangling = 0;
   int n_inverted_tets = 0;
   int n_flipped_faces = 0;  ///< surface triangles no longer facing their label direction
+  /// Those triangles (vertex indices into V): where the straight quantised tets fold over the
+  /// surface (HexMeshingOptions::Location::exact_inverse_where_folded).
+  Eigen::MatrixX3i flipped_triangles;
 };
 
 /// The inverse of the quantisation's separable map at a point g in grid units: per axis, the

@@ -72,6 +72,9 @@ struct PolycubeVolumeResult {
   PolycubeQuantizationResult quantized;  ///< grid-unit PolyCube (V), hex size, plane integers
   HexMeshingResult hex;                  ///< the hex mesh on the input (smoothed), its boundary quads
   HexSmoothingStats hex_smoothing;
+  /// The hex mesh kept is the retry located through the exact inverse where the quantised tets
+  /// fold (HexMeshingOptions::retry_where_folded).
+  bool hex_located_where_folded = false;
   Eigen::VectorXd hex_scaled_jacobian;   ///< per hex
   ScaledJacobianStats hex_quality;
   HausdorffDistance hausdorff;           ///< hex boundary vs input (absolute)
