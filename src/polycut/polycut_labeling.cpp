@@ -191,6 +191,17 @@ void label_surface(const TriMesh& surface, const Labeling* start, const Polycube
 
 bool realisable(const PolycubeLabelingResult& r) { return r.converged && r.final.realisable == "yes"; }
 
+/// A retry's labelling replaces `result`, which keeps its surface, refinements, orientation and
+/// the list of compactness values tried (the retries' times are one stage of their own).
+void adopt_retry(PolycubeLabelingResult& attempt, PolycubeLabelingResult& result) {
+  attempt.surface = std::move(result.surface);
+  attempt.n_refinements = result.n_refinements;
+  attempt.flipped_orientation = result.flipped_orientation;
+  attempt.compactness_tried = std::move(result.compactness_tried);
+  attempt.stage_seconds.clear();
+  result = std::move(attempt);
+}
+
 /// Beyond the thesis (PolycubeLabelingOptions::compactness_retry_factors): labels `result`'s
 /// surface again from the graph cut at other compactness values, without the third search, and
 /// keeps the first realisable labelling; `result` is unchanged when none is. From the graph cut
@@ -209,13 +220,8 @@ void retry_other_compactness(const PolycubeLabelingOptions& options, const Progr
     label_surface(result.surface, nullptr, retry, progress, attempt);
     result.compactness_tried.push_back(retry.graph_cut.compactness);
     if (!realisable(attempt)) continue;
-    attempt.surface = std::move(result.surface);
-    attempt.n_refinements = result.n_refinements;
-    attempt.flipped_orientation = result.flipped_orientation;
-    attempt.compactness_tried = std::move(result.compactness_tried);
     attempt.compactness_used = retry.graph_cut.compactness;
-    attempt.stage_seconds.clear();
-    result = std::move(attempt);
+    adopt_retry(attempt, result);
     break;
   }
   times.emplace_back("compactness_retries", timer.seconds());
@@ -252,12 +258,7 @@ void retry_coarser(const PolycubeLabelingOptions& options, const ProgressCallbac
     result.compactness_tried.insert(result.compactness_tried.end(), attempt.compactness_tried.begin(),
                                     attempt.compactness_tried.end());
     if (!attempt.converged) continue;
-    attempt.surface = std::move(result.surface);
-    attempt.n_refinements = result.n_refinements;
-    attempt.flipped_orientation = result.flipped_orientation;
-    attempt.compactness_tried = std::move(result.compactness_tried);
-    attempt.stage_seconds.clear();
-    result = std::move(attempt);
+    adopt_retry(attempt, result);
     break;
   }
   times.emplace_back("coarser_retries", timer.seconds());
