@@ -3,8 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
+#include <string>
 
 #include "polyskel/core/error.h"
 
@@ -25,8 +28,16 @@ SkeletonGraph sample_graph() {
 
 class SkeletonIo : public ::testing::Test {
  protected:
-  fs::path dir = fs::temp_directory_path() / "polyskel_skeleton_io_test";
-  void SetUp() override { fs::create_directories(dir); }
+  fs::path dir;
+  // One folder per test and process: ctest runs the tests of this fixture side by side, and a
+  // shared folder let one test's files show up in another's "writes nothing" check.
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir = fs::temp_directory_path() /
+          ("polyskel_skeleton_io_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
   void TearDown() override { fs::remove_all(dir); }
   void write_text(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 };
