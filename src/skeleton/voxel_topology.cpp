@@ -505,54 +505,47 @@ bool segment_in_hull(const VoxelGrid& g, const Vec3& a, const Vec3& b) {
   return true;
 }
 
-// Length of the shortest path from u to v (Euclidean edge lengths), +inf when disconnected.
-double path_length(const WorkGraph& w, int u, int v) {
-  std::vector<double> dist(static_cast<std::size_t>(w.size()), std::numeric_limits<double>::infinity());
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
-  dist[static_cast<std::size_t>(u)] = 0.0;
-  heap.emplace(0.0, u);
-  while (!heap.empty()) {
-    const auto [d, q] = heap.top();
-    heap.pop();
-    if (q == v) return d;
-    if (d > dist[static_cast<std::size_t>(q)]) continue;
-    for (const int n : w.adj[static_cast<std::size_t>(q)]) {
-      const double nd = d + (w.pos[static_cast<std::size_t>(q)] - w.pos[static_cast<std::size_t>(n)]).norm();
-      if (nd < dist[static_cast<std::size_t>(n)]) {
-        dist[static_cast<std::size_t>(n)] = nd;
-        heap.emplace(nd, n);
-      }
-    }
-  }
-  return std::numeric_limits<double>::infinity();
-}
+// Dijkstra from u (Euclidean edge lengths), stopped once v is settled: distances and predecessors.
+struct ShortestPaths {
+  std::vector<double> dist;
+  std::vector<int> from;
+};
 
-// Shortest path from u to v (Euclidean edge lengths) as node positions, empty when disconnected.
-std::vector<Vec3> shortest_path(const WorkGraph& w, int u, int v) {
-  std::vector<double> dist(static_cast<std::size_t>(w.size()), std::numeric_limits<double>::infinity());
-  std::vector<int> from(static_cast<std::size_t>(w.size()), -1);
+ShortestPaths shortest_paths_until(const WorkGraph& w, int u, int v) {
+  ShortestPaths sp{std::vector<double>(static_cast<std::size_t>(w.size()), std::numeric_limits<double>::infinity()),
+                   std::vector<int>(static_cast<std::size_t>(w.size()), -1)};
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
-  dist[static_cast<std::size_t>(u)] = 0.0;
+  sp.dist[static_cast<std::size_t>(u)] = 0.0;
   heap.emplace(0.0, u);
   while (!heap.empty()) {
     const auto [d, q] = heap.top();
     heap.pop();
     if (q == v) break;
-    if (d > dist[static_cast<std::size_t>(q)]) continue;
+    if (d > sp.dist[static_cast<std::size_t>(q)]) continue;
     for (const int n : w.adj[static_cast<std::size_t>(q)]) {
       const double nd = d + (w.pos[static_cast<std::size_t>(q)] - w.pos[static_cast<std::size_t>(n)]).norm();
-      if (nd < dist[static_cast<std::size_t>(n)]) {
-        dist[static_cast<std::size_t>(n)] = nd;
-        from[static_cast<std::size_t>(n)] = q;
+      if (nd < sp.dist[static_cast<std::size_t>(n)]) {
+        sp.dist[static_cast<std::size_t>(n)] = nd;
+        sp.from[static_cast<std::size_t>(n)] = q;
         heap.emplace(nd, n);
       }
     }
   }
+  return sp;
+}
+
+// Length of the shortest path from u to v, +inf when disconnected.
+double path_length(const WorkGraph& w, int u, int v) {
+  return shortest_paths_until(w, u, v).dist[static_cast<std::size_t>(v)];
+}
+
+// Shortest path from u to v as node positions (from v back to u), empty when disconnected.
+std::vector<Vec3> shortest_path(const WorkGraph& w, int u, int v) {
+  const ShortestPaths sp = shortest_paths_until(w, u, v);
   std::vector<Vec3> path;
-  if (!std::isfinite(dist[static_cast<std::size_t>(v)])) return path;
-  for (int q = v; q >= 0; q = from[static_cast<std::size_t>(q)]) path.push_back(w.pos[static_cast<std::size_t>(q)]);
+  if (!std::isfinite(sp.dist[static_cast<std::size_t>(v)])) return path;
+  for (int q = v; q >= 0; q = sp.from[static_cast<std::size_t>(q)]) path.push_back(w.pos[static_cast<std::size_t>(q)]);
   return path;
 }
 
